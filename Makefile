@@ -1,0 +1,29 @@
+# Quick start: `make run` and `make test` on a fresh machine with Python 3.11+ and make.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: run test lint figures clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/prr-demo
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check prr_experiments tests scripts
+	$(BIN)/ruff format --check prr_experiments tests scripts
+
+figures: $(STAMP)
+	$(BIN)/python scripts/plot_geometry.py docs/figures/geometry.png
+
+clean:
+	rm -rf $(VENV) .pytest_cache

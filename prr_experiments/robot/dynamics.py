@@ -1,0 +1,308 @@
+"""Rigid-body dynamics and its linear parameterization (SPEC 3.3, 3.4), compiled with numba.
+
+Each body b (platform, three links, three sliders) has a velocity map ``K_b(X)`` with body
+velocity ``K_b X_dot`` and a constant planar inertia ``M_b``. Virtual work gives (paper eq. 3)
+
+    M(X) X_ddot + n(X, X_dot) = J_P^T (F_a - f_v q_dot),
+    M = sum K_b^T M_b K_b,   n = N X_dot,   N = sum K_b^T M_b K_b_dot.
+
+Every inertia entry of ``M_b`` is one of the first five entries of
+``theta = (m_P, I_P, m, I, m_s + J_m (2 pi / l)^2, f_v)``, so ``M = sum_k theta_k M^k`` and
+``N = sum_k theta_k N^k`` with the *inertia basis* ``M^k, N^k`` computed once per state. The
+plant, the joint-space model and the regressors are all built from that basis, which makes
+``Y theta`` equal to the inverse dynamics by construction and not by a second derivation.
+
+Joint space (paper eq. 4): with ``G_b = K_b J_P^-1``,
+``H = J^-T M J^-1`` and ``C = J^-T (N - M J^-1 J_dot) J^-1`` (so ``H_dot - 2C`` is skew).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from prr_experiments._jit import jit
+from prr_experiments.robot.kinematics import (
+    STATUS_GUIDE_SINGULAR,
+    STATUS_OK,
+    inverse3_into,
+    inverse_kinematics_into,
+    velocity_maps_into,
+)
+
+N_INERTIAL = 5
+FRICTION_INDEX = 5
+N_PARAMETERS = 6
+
+
+@jit
+def inertia_basis_into(
+    jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mass_basis, bias_basis
+):
+    """Inertia basis ``M^k`` and ``N^k`` (each (5, 3, 3)) from the body velocity maps.
+
+    ``M^k`` and ``N^k`` are the parts of ``M`` and ``N`` multiplied by ``theta_k``, for the five
+    inertial parameters in the order of ``theta``.
+    """
+    for k in range(N_INERTIAL):
+        for r in range(3):
+            for c in range(3):
+                mass_basis[k, r, c] = 0.0
+                bias_basis[k, r, c] = 0.0
+    # Platform: K = I_3, K_dot = 0.
+    mass_basis[0, 0, 0] = 1.0
+    mass_basis[0, 1, 1] = 1.0
+    mass_basis[1, 2, 2] = 1.0
+    for leg in range(3):
+        for r in range(3):
+            for c in range(3):
+                # Link translation: sum over the two rows of V_i.
+                mass_basis[2, r, c] += (
+                    link_vel[leg, 0, r] * link_vel[leg, 0, c]
+                    + link_vel[leg, 1, r] * link_vel[leg, 1, c]
+                )
+                bias_basis[2, r, c] += (
+                    link_vel[leg, 0, r] * link_vel_rate[leg, 0, c]
+                    + link_vel[leg, 1, r] * link_vel_rate[leg, 1, c]
+                )
+                mass_basis[3, r, c] += link_spin[leg, r] * link_spin[leg, c]
+                bias_basis[3, r, c] += link_spin[leg, r] * link_spin_rate[leg, c]
+                mass_basis[4, r, c] += jac[leg, r] * jac[leg, c]
+                bias_basis[4, r, c] += jac[leg, r] * jac_rate[leg, c]
+
+
+@jit
+def new_state_buffers():
+    """Work arrays for :func:`state_terms_into`: q, J, J_dot, V, V_dot, w, w_dot, M^k, N^k."""
+    return (
+        np.empty(3),
+        np.empty((3, 3)),
+        np.empty((3, 3)),
+        np.empty((3, 2, 3)),
+        np.empty((3, 2, 3)),
+        np.empty((3, 3)),
+        np.empty((3, 3)),
+        np.empty((N_INERTIAL, 3, 3)),
+        np.empty((N_INERTIAL, 3, 3)),
+    )
+
+
+@jit
+def state_terms_into(geom, link_length, pose, pose_rate, buffers):
+    """Fill ``buffers`` (from :func:`new_state_buffers`) for the state ``(X, X_dot)``.
+
+    Returns ``(status, leg, min_delta_ratio)``: ``status`` is ``STATUS_OK`` or the inverse
+    kinematics' failure with its ``leg``; ``min_delta_ratio`` is ``delta_i / L`` of the leg
+    closest to a type (i) singularity.
+    """
+    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    status, leg = inverse_kinematics_into(geom, link_length, pose, q)
+    if status != STATUS_OK:
+        return status, leg, 0.0
+    ratio = velocity_maps_into(
+        geom,
+        link_length,
+        pose,
+        pose_rate,
+        q,
+        jac,
+        jac_rate,
+        link_vel,
+        link_vel_rate,
+        link_spin,
+        link_spin_rate,
+    )
+    inertia_basis_into(jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk)
+    return STATUS_OK, -1, ratio
+
+
+@jit
+def combine_basis_into(theta, basis, out):
+    """``out = sum_k theta_k basis[k]`` over the five inertial parameters."""
+    for r in range(3):
+        for c in range(3):
+            total = 0.0
+            for k in range(N_INERTIAL):
+                total += theta[k] * basis[k, r, c]
+            out[r, c] = total
+
+
+@jit
+def platform_acceleration_into(buffers, theta, pose_rate, force, accel_out, scratch):
+    """Forward dynamics ``X_ddot`` from filled buffers and slider forces ``F_a`` (N).
+
+    ``scratch`` is a (4, 3, 3) work array. Returns ``False`` when ``M`` is singular.
+    """
+    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    mass = scratch[0]
+    bias = scratch[1]
+    mass_inv = scratch[2]
+    combine_basis_into(theta, mk, mass)
+    combine_basis_into(theta, nk, bias)
+    friction = theta[FRICTION_INDEX]
+    rhs = np.empty(3)
+    joint_rate = np.empty(3)
+    for leg in range(3):
+        joint_rate[leg] = (
+            jac[leg, 0] * pose_rate[0] + jac[leg, 1] * pose_rate[1] + jac[leg, 2] * pose_rate[2]
+        )
+    for r in range(3):
+        total = 0.0
+        for leg in range(3):
+            total += jac[leg, r] * (force[leg] - friction * joint_rate[leg])
+        for c in range(3):
+            total -= bias[r, c] * pose_rate[c]
+        rhs[r] = total
+    if inverse3_into(mass, mass_inv) == 0.0:
+        return False
+    for r in range(3):
+        accel_out[r] = mass_inv[r, 0] * rhs[0] + mass_inv[r, 1] * rhs[1] + mass_inv[r, 2] * rhs[2]
+    return True
+
+
+@jit
+def slider_force_into(buffers, theta, pose_rate, pose_accel, force_out):
+    """Inverse dynamics: slider forces ``F_a`` (N) for ``(X, X_dot, X_ddot)``.
+
+    ``F_a = J^-T (M X_ddot + N X_dot) + f_v J X_dot``. Returns ``False`` if ``J_P`` is singular.
+    """
+    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    mass = np.empty((3, 3))
+    bias = np.empty((3, 3))
+    jac_inv = np.empty((3, 3))
+    combine_basis_into(theta, mk, mass)
+    combine_basis_into(theta, nk, bias)
+    if inverse3_into(jac, jac_inv) == 0.0:
+        return False
+    generalized = np.empty(3)
+    for r in range(3):
+        total = 0.0
+        for c in range(3):
+            total += mass[r, c] * pose_accel[c] + bias[r, c] * pose_rate[c]
+        generalized[r] = total
+    for leg in range(3):
+        total = 0.0
+        for r in range(3):
+            total += jac_inv[r, leg] * generalized[r]
+        rate = jac[leg, 0] * pose_rate[0] + jac[leg, 1] * pose_rate[1] + jac[leg, 2] * pose_rate[2]
+        force_out[leg] = total + theta[FRICTION_INDEX] * rate
+    return True
+
+
+@jit
+def joint_space_into(buffers, theta, inertia_out, coriolis_out):
+    """Joint-space ``H`` and ``C`` (each (3, 3)) of paper eq. 4 from filled buffers."""
+    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    mass = np.empty((3, 3))
+    bias = np.empty((3, 3))
+    jac_inv = np.empty((3, 3))
+    combine_basis_into(theta, mk, mass)
+    combine_basis_into(theta, nk, bias)
+    if inverse3_into(jac, jac_inv) == 0.0:
+        return False
+    # C = J^-T (N - M J^-1 J_dot) J^-1.
+    inner = bias - mass @ (jac_inv @ jac_rate)
+    inertia_out[:, :] = jac_inv.T @ mass @ jac_inv
+    coriolis_out[:, :] = jac_inv.T @ inner @ jac_inv
+    return True
+
+
+@jit
+def regressor_into(buffers, ref_rate, ref_accel, regressor_out):
+    """Regressor ``Y(q, q_dot, u, u_dot)`` (3, 6) with ``H u_dot + C u + F_v u = Y theta``.
+
+    ``buffers`` hold the state ``(q, q_dot)`` (as ``X, X_dot``); ``ref_rate`` is ``u`` and
+    ``ref_accel`` is ``u_dot`` (joint space, m/s and m/s^2). Column k of the inertial part is
+    ``J^-T (M^k a + N^k v)`` with ``v = J^-1 u`` and ``a = J^-1 (u_dot - J_dot v)``.
+    """
+    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    jac_inv = np.empty((3, 3))
+    if inverse3_into(jac, jac_inv) == 0.0:
+        return False
+    pose_ref_rate = jac_inv @ ref_rate
+    pose_ref_accel = jac_inv @ (ref_accel - jac_rate @ pose_ref_rate)
+    generalized = np.empty(3)
+    for k in range(N_INERTIAL):
+        for r in range(3):
+            total = 0.0
+            for c in range(3):
+                total += mk[k, r, c] * pose_ref_accel[c] + nk[k, r, c] * pose_ref_rate[c]
+            generalized[r] = total
+        for leg in range(3):
+            regressor_out[leg, k] = (
+                jac_inv[0, leg] * generalized[0]
+                + jac_inv[1, leg] * generalized[1]
+                + jac_inv[2, leg] * generalized[2]
+            )
+    for leg in range(3):
+        regressor_out[leg, FRICTION_INDEX] = ref_rate[leg]
+    return True
+
+
+@jit
+def prediction_regressors_into(buffers, pose_rate, momentum_out, transpose_out, friction_out):
+    """Acceleration-free regressors of the composite estimator (SPEC 5.3), each (3, 6).
+
+    ``H q_dot = Y_H theta`` (``momentum_out``), ``C^T q_dot = Y_T theta`` (``transpose_out``),
+    ``F_v q_dot = Y_v theta`` (``friction_out``), so that
+    ``H q_ddot + C q_dot + F_v q_dot = d/dt(Y_H theta) - Y_T theta + Y_v theta``.
+    """
+    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    jac_inv = np.empty((3, 3))
+    if inverse3_into(jac, jac_inv) == 0.0:
+        return False
+    joint_rate = jac @ pose_rate
+    # J^-T M^k X_dot and J^-T (N^k^T X_dot - J_dot^T J^-T M^k X_dot).
+    generalized = np.empty(3)
+    coriolis_part = np.empty(3)
+    for k in range(N_INERTIAL):
+        for r in range(3):
+            total = 0.0
+            for c in range(3):
+                total += mk[k, r, c] * pose_rate[c]
+            generalized[r] = total
+        joint_momentum = jac_inv.T @ generalized
+        for r in range(3):
+            total = 0.0
+            for c in range(3):
+                total += nk[k, c, r] * pose_rate[c] - jac_rate[c, r] * joint_momentum[c]
+            coriolis_part[r] = total
+        joint_coriolis = jac_inv.T @ coriolis_part
+        for leg in range(3):
+            momentum_out[leg, k] = joint_momentum[leg]
+            transpose_out[leg, k] = joint_coriolis[leg]
+            friction_out[leg, k] = 0.0
+    for leg in range(3):
+        momentum_out[leg, FRICTION_INDEX] = 0.0
+        transpose_out[leg, FRICTION_INDEX] = 0.0
+        friction_out[leg, FRICTION_INDEX] = joint_rate[leg]
+    return True
+
+
+@jit
+def kinetic_energy(buffers, theta, pose_rate):
+    """Total kinetic energy ``X_dot^T M X_dot / 2`` (J), motor rotors included."""
+    mk = buffers[7]
+    mass = np.empty((3, 3))
+    combine_basis_into(theta, mk, mass)
+    return 0.5 * (pose_rate @ (mass @ pose_rate))
+
+
+@jit
+def plant_derivative_into(geom, link_length, theta, state, force, buffers, scratch, out):
+    """Right-hand side of the plant ``d/dt (X, X_dot) = (X_dot, X_ddot)`` for slider forces.
+
+    ``state`` and ``out`` have shape (6,). Returns a kinematics status (``STATUS_OK`` on
+    success) so the integrator can stop with a reason.
+    """
+    pose = state[:3]
+    pose_rate = state[3:]
+    status, _, _ = state_terms_into(geom, link_length, pose, pose_rate, buffers)
+    if status != STATUS_OK:
+        return status
+    accel = out[3:]
+    if not platform_acceleration_into(buffers, theta, pose_rate, force, accel, scratch):
+        return STATUS_GUIDE_SINGULAR
+    out[0] = pose_rate[0]
+    out[1] = pose_rate[1]
+    out[2] = pose_rate[2]
+    return STATUS_OK
