@@ -313,3 +313,26 @@ def forward_kinematics_into(geom, link_length, q, guess, pose_out, tolerance, ma
         for k in range(3):
             pose_out[k] = trial[k]
     return STATUS_FK_NOT_CONVERGED, max_iterations
+
+
+@jit
+def jacobian_into(geom, link_length, pose, q, jac):
+    """``J_P`` (3, 3) of the consistent pair ``(X, q)``, written into ``jac``.
+
+    Returns the smallest ``|delta_i| / L`` (0 means ``J_P`` does not exist).
+    """
+    cos_phi = math.cos(pose[2])
+    sin_phi = math.sin(pose[2])
+    smallest = np.inf
+    for leg in range(3):
+        cx, cy = _joint_offset(geom, leg, cos_phi, sin_phi)
+        ux = geom[leg, DIR_X]
+        uy = geom[leg, DIR_Y]
+        dx = pose[0] + cx - geom[leg, GUIDE_X] - q[leg] * ux
+        dy = pose[1] + cy - geom[leg, GUIDE_Y] - q[leg] * uy
+        delta = dx * ux + dy * uy
+        smallest = min(smallest, abs(delta) / link_length)
+        jac[leg, 0] = dx / delta
+        jac[leg, 1] = dy / delta
+        jac[leg, 2] = (-dx * cy + dy * cx) / delta
+    return smallest

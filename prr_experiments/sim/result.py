@@ -1,0 +1,108 @@
+"""The result of one closed-loop run: every signal, time-major, and its run status."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from prr_experiments.robot import PARAMETER_NAMES
+
+STATUS_NAMES = {
+    0: "completed",
+    1: "diverged",
+    2: "left_workspace",
+    3: "singular",
+    4: "fk_failed",
+    5: "controller_failed",
+}
+
+#: Signals with shape (n, 3) and the names of their columns in :meth:`to_dataframe`.
+VECTOR_SIGNALS = {
+    "pose": ("x", "y", "phi"),
+    "pose_rate": ("x_dot", "y_dot", "phi_dot"),
+    "pose_desired": ("x_d", "y_d", "phi_d"),
+    "pose_rate_desired": ("x_d_dot", "y_d_dot", "phi_d_dot"),
+    "pose_estimate": ("x_hat", "y_hat", "phi_hat"),
+    "q": ("q1", "q2", "q3"),
+    "q_measured": ("q1_meas", "q2_meas", "q3_meas"),
+    "q_dot_measured": ("q1_dot_meas", "q2_dot_meas", "q3_dot_meas"),
+    "q_desired": ("q1_d", "q2_d", "q3_d"),
+    "q_dot_desired": ("q1_d_dot", "q2_d_dot", "q3_d_dot"),
+    "tracking_error": ("e1", "e2", "e3"),
+    "synchronization_error": ("eps1", "eps2", "eps3"),
+    "coupled_error": ("e_star1", "e_star2", "e_star3"),
+    "sliding_variable": ("r1", "r2", "r3"),
+    "torque": ("tau1", "tau2", "tau3"),
+    "force": ("F1", "F2", "F3"),
+    "prediction_error": ("e_pred1", "e_pred2", "e_pred3"),
+}
+
+
+@dataclass
+class SimulationResult:
+    """All signals of a run at the control samples, in SI units, shape (n_samples, ...).
+
+    ``status`` is ``"completed"`` or the reason the run stopped early (``"diverged"``,
+    ``"left_workspace"``, ``"singular"``, ``"fk_failed"``, ``"controller_failed"``), with
+    ``reason`` in words; the signals then hold what was simulated up to the failure.
+    ``oracle`` is True when the estimator used the true parameters (simulation only).
+    """
+
+    time: np.ndarray
+    pose: np.ndarray
+    pose_rate: np.ndarray
+    pose_desired: np.ndarray
+    pose_rate_desired: np.ndarray
+    pose_estimate: np.ndarray
+    q: np.ndarray
+    q_measured: np.ndarray
+    q_dot_measured: np.ndarray
+    q_desired: np.ndarray
+    q_dot_desired: np.ndarray
+    tracking_error: np.ndarray
+    synchronization_error: np.ndarray
+    coupled_error: np.ndarray
+    sliding_variable: np.ndarray
+    torque: np.ndarray
+    force: np.ndarray
+    prediction_error: np.ndarray
+    theta_hat: np.ndarray
+    gain_diagonal: np.ndarray
+    status: str
+    reason: str
+    controller: str
+    estimator: str
+    oracle: bool
+    theta_true: np.ndarray
+    theta_nominal: np.ndarray
+    control_rate: float
+    metadata: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "completed"
+
+    @property
+    def pose_error(self) -> np.ndarray:
+        """``X - X_d`` (m, m, rad), shape (n, 3)."""
+        return self.pose - self.pose_desired
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per control sample, one column per signal component (SI units)."""
+        columns: dict[str, np.ndarray] = {"t": self.time}
+        for name, labels in VECTOR_SIGNALS.items():
+            values = getattr(self, name)
+            for j, label in enumerate(labels):
+                columns[label] = values[:, j]
+        error = self.pose_error
+        for j, label in enumerate(("x_err", "y_err", "phi_err")):
+            columns[label] = error[:, j]
+        for j, name in enumerate(PARAMETER_NAMES):
+            columns[f"theta_hat_{name}"] = self.theta_hat[:, j]
+            columns[f"P_{name}"] = self.gain_diagonal[:, j]
+        frame = pd.DataFrame(columns)
+        frame["status"] = self.status
+        frame.attrs["oracle"] = self.oracle
+        return frame

@@ -1,0 +1,125 @@
+"""Settings of a simulation run (SPEC 6): timing, integrator, sensors, actuators, payload."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+INTEGRATORS = ("rk4", "scipy")
+VELOCITY_SOURCES = ("exact", "difference")
+
+
+def _check(name: str, value: float, low: float, high: float, inclusive_low: bool = False) -> None:
+    ok = math.isfinite(value) and (value >= low if inclusive_low else value > low) and value <= high
+    if not ok:
+        bracket = "[" if inclusive_low else "("
+        raise ValueError(f"{name} = {value!r} is not allowed: allowed range {bracket}{low:g}, {high:g}]")
+
+
+@dataclass(frozen=True)
+class SensorSettings:
+    """Measurement model. Defaults: ideal sensors (exact ``q`` and ``q_dot``).
+
+    Parameters
+    ----------
+    position_noise : float
+        Standard deviation of white noise on each slider position (m).
+    velocity_noise : float
+        Standard deviation of white noise on each slider velocity (m/s), ``velocity="exact"`` only.
+    encoder_counts : int
+        Motor encoder counts per revolution, 0 for none; quantizes ``q`` to ``lead / counts``.
+    velocity : {"exact", "difference"}
+        ``exact``: the true ``q_dot`` (plus noise); ``difference``: backward difference of the
+        measured positions over one control period (zero at the first sample, which is at rest).
+    seed : int
+        Seed of the noise generator (same seed, same run).
+    """
+
+    position_noise: float = 0.0
+    velocity_noise: float = 0.0
+    encoder_counts: int = 0
+    velocity: str = "exact"
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        _check("sim.sensor.position_noise", self.position_noise, 0.0, 1e-2, inclusive_low=True)
+        _check("sim.sensor.velocity_noise", self.velocity_noise, 0.0, 10.0, inclusive_low=True)
+        if int(self.encoder_counts) != self.encoder_counts or self.encoder_counts < 0:
+            raise ValueError(
+                f"sim.sensor.encoder_counts = {self.encoder_counts!r} is not allowed: an integer >= 0"
+            )
+        if self.velocity not in VELOCITY_SOURCES:
+            raise ValueError(
+                f"sim.sensor.velocity = {self.velocity!r} is not allowed; allowed: {list(VELOCITY_SOURCES)}"
+            )
+
+
+@dataclass(frozen=True)
+class PayloadSettings:
+    """A payload at the platform's centroid, in the true plant only (the controllers start
+    from the nominal parameters: that is the parametric uncertainty).
+
+    ``step_time`` None: present from the start; otherwise added at that time (s).
+    """
+
+    mass: float = 0.0
+    inertia: float = 0.0
+    step_time: float | None = None
+
+    def __post_init__(self) -> None:
+        _check("payload.mass", self.mass, 0.0, 100.0, inclusive_low=True)
+        _check("payload.inertia", self.inertia, 0.0, 10.0, inclusive_low=True)
+        if self.step_time is not None:
+            _check("payload.step_time", self.step_time, 0.0, 1e4, inclusive_low=True)
+
+
+@dataclass(frozen=True)
+class SimSettings:
+    """Sampled-data closed loop (SPEC 6).
+
+    Parameters
+    ----------
+    control_rate : float
+        Controller sampling rate (Hz); torques are held between samples.
+    substeps : int
+        Fixed RK4 steps per control period.
+    integrator : {"rk4", "scipy"}
+        ``rk4``: the compiled fixed-step loop; ``scipy``: an adaptive ``solve_ivp`` (DOP853)
+        across each period, as a reference (slow).
+    settle_time : float
+        Simulated time after the trajectory's end (s).
+    duration : float, optional
+        Total simulated time (s); overrides ``trajectory end + settle_time``.
+    torque_limit : float, optional
+        Motor torque saturation (N*m), None for none.
+    """
+
+    control_rate: float = 10_000.0
+    substeps: int = 10
+    integrator: str = "rk4"
+    settle_time: float = 0.010
+    duration: float | None = None
+    torque_limit: float | None = None
+    rtol: float = 1e-10
+    atol: float = 1e-12
+    divergence_speed: float = 100.0
+    sensor: SensorSettings = SensorSettings()
+
+    def __post_init__(self) -> None:
+        _check("sim.control_rate", self.control_rate, 10.0, 1e6)
+        if int(self.substeps) != self.substeps or not 1 <= self.substeps <= 1000:
+            raise ValueError(f"sim.substeps = {self.substeps!r} is not allowed: an integer in [1, 1000]")
+        if self.integrator not in INTEGRATORS:
+            raise ValueError(
+                f"sim.integrator = {self.integrator!r} is not allowed; allowed: {list(INTEGRATORS)}"
+            )
+        _check("sim.settle_time", self.settle_time, 0.0, 1e4, inclusive_low=True)
+        if self.duration is not None:
+            _check("sim.duration", self.duration, 0.0, 1e4)
+        if self.torque_limit is not None:
+            _check("sim.torque_limit", self.torque_limit, 0.0, 1e4)
+        _check("sim.divergence_speed", self.divergence_speed, 0.0, 1e6)
+
+    @property
+    def control_period(self) -> float:
+        return 1.0 / self.control_rate
