@@ -93,27 +93,47 @@ def paper_eq25_literal(speed: float = 1.0) -> PointToPoint:
     return PointToPoint(PAPER_START, end, PAPER_DURATION, "sinusoidal", speed)
 
 
-def _ramped_phase(t, angular_rate, ramp_time):
-    """Phase with its rate ramped from 0 to ``angular_rate`` by a quintic over ``ramp_time``."""
-    tau = np.clip(t / ramp_time, 0.0, 1.0)
-    ramp_integral = tau**4 * (2.5 - 3.0 * tau + tau**2)
-    s, ds, _ = _profile(tau, "quintic")
+def _ramp_integral(tau):
+    """Integral of the quintic profile: ``int_0^tau s``, 0.5 at ``tau = 1``."""
+    return tau**4 * (2.5 - 3.0 * tau + tau**2)
+
+
+def _trapezoidal_phase(t, angular_rate, ramp_time, cruise_time):
+    """Phase whose rate ramps 0 -> ``angular_rate`` -> 0 by quintics over ``ramp_time`` each,
+    with ``cruise_time`` at full rate between; held after the end."""
+    total = 2.0 * ramp_time + cruise_time
+    t = np.clip(t, 0.0, total)
+    up = np.clip(t / ramp_time, 0.0, 1.0)
+    down = np.clip((total - t) / ramp_time, 0.0, 1.0)
+    end_phase = angular_rate * (ramp_time + cruise_time)
+    s_up, ds_up, _ = _profile(up, "quintic")
+    s_down, ds_down, _ = _profile(down, "quintic")
+    rising, falling = t < ramp_time, t > ramp_time + cruise_time
     phase = np.where(
-        t < ramp_time,
-        angular_rate * ramp_time * ramp_integral,
-        angular_rate * (t - 0.5 * ramp_time),
+        rising,
+        angular_rate * ramp_time * _ramp_integral(up),
+        np.where(
+            falling,
+            end_phase - angular_rate * ramp_time * _ramp_integral(down),
+            angular_rate * (t - 0.5 * ramp_time),
+        ),
     )
-    rate = angular_rate * s
-    accel = np.where(t < ramp_time, angular_rate * ds / ramp_time, 0.0)
+    rate = angular_rate * np.where(rising, s_up, np.where(falling, s_down, 1.0))
+    accel = np.where(
+        rising,
+        angular_rate * ds_up / ramp_time,
+        np.where(falling, -angular_rate * ds_down / ramp_time, 0.0),
+    )
     return phase, rate, accel
 
 
 @dataclass(frozen=True)
 class Circle:
-    """The platform centre on a circle (``phi`` fixed), started from rest by a smooth ramp.
+    """The platform centre on a circle (``phi`` fixed), from rest to rest.
 
-    Starts at ``centre + radius (1, 0)``; the angular rate ramps up over ``ramp_time`` and the
-    motion runs for ``revolutions`` turns after the ramp.
+    Starts at ``centre + radius (1, 0)``; the angular rate ramps up over ``ramp_time``, runs
+    ``revolutions`` turns at ``2 pi / period`` and ramps down over ``ramp_time`` (quintic
+    ramps, so velocity and acceleration are continuous).
     """
 
     centre: tuple[float, float] = (0.0, 0.0)
@@ -132,16 +152,16 @@ class Circle:
 
     @property
     def duration(self) -> float:
-        return (self.ramp_time + self.revolutions * self.period) / self.speed
+        return (2.0 * self.ramp_time + self.revolutions * self.period) / self.speed
 
     def evaluate(self, t):
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        scaled = np.minimum(t * self.speed, self.duration * self.speed)
-        moving = t * self.speed < self.duration * self.speed
         omega = 2 * np.pi / self.period
-        phase, rate, accel = _ramped_phase(scaled, omega, self.ramp_time)
-        rate = np.where(moving, rate, 0.0) * self.speed
-        accel = np.where(moving, accel, 0.0) * self.speed**2
+        phase, rate, accel = _trapezoidal_phase(
+            t * self.speed, omega, self.ramp_time, self.revolutions * self.period
+        )
+        rate = rate * self.speed
+        accel = accel * self.speed**2
         cos_p, sin_p = np.cos(phase), np.sin(phase)
         n = t.size
         pose = np.empty((n, 3))

@@ -73,7 +73,7 @@ class EstimatorSettings:
     """
 
     mode: str = "composite"
-    estimated: Sequence[str] = ("platform_mass", "platform_inertia", "viscous_friction")
+    estimated: Sequence[str] = ("platform_mass", "platform_inertia", "slider_effective_mass")
     filter_rate: float = 100.0
     forgetting: float = 0.5
     adaptation_rate: float = 20.0

@@ -1,0 +1,76 @@
+"""Metrics of a run (SPEC 7), as pure functions of arrays.
+
+Units in the metric names: pose errors in mm (x, y) and deg (phi), torques in N*m, as the
+paper's Table 2. "max" is the paper's signed maximum: the value of the sample with the largest
+magnitude.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from prr_experiments.robot import PARAMETER_NAMES
+
+AXES = ("x", "y", "phi")
+#: Factor from SI to report units for each pose axis.
+AXIS_SCALE = {"x": 1e3, "y": 1e3, "phi": 180.0 / np.pi}
+AXIS_UNIT = {"x": "mm", "y": "mm", "phi": "deg"}
+
+
+def signed_max(values: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Signed value of largest magnitude along ``axis`` (Table 2's "maximum error")."""
+    values = np.asarray(values, dtype=float)
+    index = np.expand_dims(np.argmax(np.abs(values), axis=axis), axis)
+    return np.take_along_axis(values, index, axis=axis).squeeze(axis)
+
+
+def rms(values: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Root mean square along ``axis``."""
+    return np.sqrt(np.mean(np.square(np.asarray(values, dtype=float)), axis=axis))
+
+
+def control_effort(time: np.ndarray, torque: np.ndarray) -> float:
+    """``sum_i integral tau_i^2 dt`` (N^2 m^2 s) of the held torques (zero-order hold)."""
+    if len(time) < 2:
+        return 0.0
+    widths = np.diff(time)
+    return float(np.sum(np.square(torque[:-1]) * widths[:, None]))
+
+
+def relative_error(estimate: np.ndarray, truth: np.ndarray) -> np.ndarray:
+    """``(estimate - truth) / |truth|`` elementwise."""
+    return (np.asarray(estimate) - np.asarray(truth)) / np.abs(truth)
+
+
+def run_metrics(result) -> dict[str, float | str | bool]:
+    """Every metric of a :class:`~prr_experiments.sim.SimulationResult`, flat, report units."""
+    metrics: dict[str, float | str | bool] = {
+        "status": result.status,
+        "reason": result.reason,
+        "controller": result.controller,
+        "estimator": result.estimator,
+        "oracle": bool(result.oracle),
+        "control_rate_Hz": float(result.control_rate),
+        "samples": int(result.time.size),
+        "simulated_time_s": float(result.time[-1]) if result.time.size else 0.0,
+    }
+    if result.time.size == 0:
+        return metrics
+    error = result.pose_error
+    for j, axis in enumerate(AXES):
+        scaled = error[:, j] * AXIS_SCALE[axis]
+        unit = AXIS_UNIT[axis]
+        metrics[f"{axis}_err_max_{unit}"] = float(signed_max(scaled))
+        metrics[f"{axis}_err_rms_{unit}"] = float(rms(scaled))
+        metrics[f"{axis}_err_final_{unit}"] = float(scaled[-1])
+    peak = np.max(np.abs(result.torque), axis=0)
+    for motor in range(3):
+        metrics[f"torque{motor + 1}_max_Nm"] = float(peak[motor])
+    metrics["torque_max_Nm"] = float(np.max(peak))
+    metrics["control_effort_N2m2s"] = control_effort(result.time, result.torque)
+    metrics["sync_err_rms_mm_s"] = float(rms(np.linalg.norm(result.synchronization_error, axis=1)) * 1e3)
+    metrics["tracking_err_rms_mm"] = float(rms(np.linalg.norm(result.tracking_error, axis=1)) * 1e3)
+    final_error = relative_error(result.theta_hat[-1], result.theta_true)
+    for name, value in zip(PARAMETER_NAMES, final_error, strict=True):
+        metrics[f"theta_{name}_final_rel_err"] = float(value)
+    return metrics

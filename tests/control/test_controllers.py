@@ -1,0 +1,145 @@
+import inspect
+
+import numpy as np
+import pytest
+
+from prr_experiments import trajectories as tr
+from prr_experiments.control import (
+    EstimatorSettings,
+    adaptive_controller,
+    as_controller,
+    core,
+    pd_controller,
+)
+from prr_experiments.robot import PRRRobot
+from prr_experiments.sim import PayloadSettings, SensorSettings, SimSettings, simulate
+from prr_experiments.sim.simulate import reference_samples, sample_times
+
+PAPER_REFERENCES = reference_samples(tr.paper(), sample_times(0.03, 10_000.0))
+
+
+def _fields(result):
+    return {
+        name: getattr(result, name)
+        for name in ("pose", "torque", "theta_hat", "gain_diagonal", "tracking_error", "sliding_variable")
+    }
+
+
+def test_as_with_zero_gamma_is_plain_adaptive_exactly(robot: PRRRobot):
+    payload = PayloadSettings(mass=0.5)
+    runs = []
+    for controller in (
+        as_controller(robot, sync_weight=0.0, references=PAPER_REFERENCES),
+        adaptive_controller(robot, references=PAPER_REFERENCES),
+    ):
+        runs.append(simulate(robot, controller, tr.paper(), payload=payload))
+    assert runs[0].status == runs[1].status == "completed"
+    for name, value in _fields(runs[0]).items():
+        np.testing.assert_array_equal(value, getattr(runs[1], name), err_msg=name)
+    # ... and the synchronization term does change the A-S run.
+    synchronized = simulate(robot, as_controller(robot, references=PAPER_REFERENCES), tr.paper(), payload=payload)
+    assert not np.array_equal(synchronized.torque, runs[1].torque)
+
+
+@pytest.mark.parametrize("kind", ["as", "adaptive", "pd"])
+def test_controller_replayed_on_recorded_measurements_gives_the_same_torques(robot, kind):
+    """The controller uses nothing but the reference and the measurements."""
+
+    def build():
+        if kind == "pd":
+            return pd_controller(robot)
+        make = as_controller if kind == "as" else adaptive_controller
+        return make(robot, references=PAPER_REFERENCES)
+
+    settings = SimSettings(sensor=SensorSettings(position_noise=1e-6, encoder_counts=4096, velocity="difference", seed=3))
+    result = simulate(robot, build(), tr.paper(), settings, PayloadSettings(mass=1.0))
+    assert result.ok
+    replay = build()
+    replay.reset(result.pose_desired[0])
+    references = np.hstack([result.pose_desired, result.pose_rate_desired,
+                            tr.paper().evaluate(result.time)[2]])
+    torques = np.array(
+        [
+            replay.step(t, reference, q, q_dot)
+            for t, reference, q, q_dot in zip(
+                result.time, references, result.q_measured, result.q_dot_measured, strict=True
+            )
+        ]
+    )
+    np.testing.assert_array_equal(torques, result.torque)
+
+
+def test_controller_step_takes_no_plant_state():
+    names = list(inspect.signature(core.controller_step.py_func).parameters)
+    assert names == ["geom", "link_length", "params", "state", "reference", "q", "q_dot", "out"]
+
+
+def test_gain_matrix_update_is_the_exact_inverse_update():
+    rng = np.random.default_rng(1)
+    root = rng.normal(size=(6, 6))
+    gain = root @ root.T + 0.1 * np.eye(6)
+    prediction = rng.normal(size=(3, 6))
+    forgetting, dt = 0.7, 1e-3
+    updated = gain.copy()
+    core._update_gain_matrix(updated, prediction, forgetting, dt)
+    expected_inverse = (1 - forgetting * dt) * np.linalg.inv(gain) + dt * prediction.T @ prediction
+    np.testing.assert_allclose(np.linalg.inv(updated), expected_inverse, rtol=1e-9)
+    np.testing.assert_allclose(updated, updated.T, atol=0)
+    assert np.linalg.eigvalsh(updated).min() > 0
+
+
+def test_spectral_norm_by_power_iteration():
+    rng = np.random.default_rng(2)
+    root = rng.normal(size=(6, 6))
+    gain = root @ root.T
+    vector = np.full(6, 1 / np.sqrt(6))
+    for _ in range(20):
+        norm = core._spectral_norm(gain, vector)
+    assert norm == pytest.approx(np.linalg.eigvalsh(gain).max(), rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda r: as_controller(r, sliding_gain=-1.0, references=PAPER_REFERENCES), r"K_r = -1.0 is not allowed"),
+        (lambda r: as_controller(r, error_gain=0.0, references=PAPER_REFERENCES), r"Lambda = 0.0 is not allowed"),
+        (lambda r: as_controller(r, sync_gain=[1, 1, 0], references=PAPER_REFERENCES), r"K_C = \[1, 1, 0\] is not allowed"),
+        (lambda r: pd_controller(r, position_gain=0.0), r"position_gain = 0.0 is not allowed"),
+        (lambda r: pd_controller(r, control_rate=-5.0), r"control_rate = -5.0 is not allowed"),
+        (lambda r: as_controller(r), r"needs `references`"),
+        (
+            lambda r: as_controller(r, estimator=EstimatorSettings(mode="oracle"), references=PAPER_REFERENCES),
+            "needs the plant's true_theta",
+        ),
+    ],
+)
+def test_bad_controller_settings(robot, make, message):
+    with pytest.raises(ValueError, match=message):
+        make(robot)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"mode": "kalman"}, "estimator.mode = 'kalman' is not allowed"),
+        ({"estimated": ("payload",)}, r"unknown \['payload'\]"),
+        ({"gain_bound_ratio": 1.0}, "gain_bound_ratio = 1.0 is not allowed"),
+        ({"initial_gain": [1, 1, 1, 1, 1, -1]}, "positive definite"),
+        ({"filter_rate": 0.0}, "filter_rate = 0.0 is not allowed"),
+    ],
+)
+def test_bad_estimator_settings(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        EstimatorSettings(**kwargs)
+
+
+def test_oracle_is_labelled(robot):
+    controller = as_controller(
+        robot,
+        estimator=EstimatorSettings(mode="oracle"),
+        references=PAPER_REFERENCES,
+        true_theta=robot.theta,
+    )
+    result = simulate(robot, controller, tr.paper())
+    assert result.oracle and result.estimator == "oracle"
+    assert result.to_dataframe().attrs["oracle"] is True
