@@ -68,7 +68,9 @@ def run_metrics(result) -> dict[str, float | str | bool]:
         metrics[f"torque{motor + 1}_max_Nm"] = float(peak[motor])
     metrics["torque_max_Nm"] = float(np.max(peak))
     metrics["control_effort_N2m2s"] = control_effort(result.time, result.torque)
-    metrics["sync_err_rms_mm_s"] = float(rms(np.linalg.norm(result.synchronization_error, axis=1)) * 1e3)
+    metrics["sync_err_rms_mm_s"] = float(
+        rms(np.linalg.norm(result.synchronization_error, axis=1)) * 1e3
+    )
     metrics["tracking_err_rms_mm"] = float(rms(np.linalg.norm(result.tracking_error, axis=1)) * 1e3)
     final_error = relative_error(result.theta_hat[-1], result.theta_true)
     for name, value in zip(PARAMETER_NAMES, final_error, strict=True):

@@ -22,8 +22,12 @@ def test_analytic_derivatives_match_finite_differences(name):
     step = 1e-7 * trajectory.duration
     pose, rate, accel = trajectory.evaluate(times)
     ahead, behind = trajectory.evaluate(times + step), trajectory.evaluate(times - step)
-    np.testing.assert_allclose(rate, (ahead[0] - behind[0]) / (2 * step), atol=1e-6 * np.abs(rate).max())
-    np.testing.assert_allclose(accel, (ahead[1] - behind[1]) / (2 * step), atol=1e-5 * np.abs(accel).max())
+    np.testing.assert_allclose(
+        rate, (ahead[0] - behind[0]) / (2 * step), atol=1e-6 * np.abs(rate).max()
+    )
+    np.testing.assert_allclose(
+        accel, (ahead[1] - behind[1]) / (2 * step), atol=1e-5 * np.abs(accel).max()
+    )
 
 
 def test_paper_move_50_degree_reading():

@@ -40,7 +40,9 @@ def _diagonal(name: str, value, positive: bool = True) -> np.ndarray:
         np.any(array <= 0.0) if positive else np.any(array < 0.0)
     ):
         allowed = "> 0" if positive else ">= 0"
-        raise ValueError(f"{name} = {np.asarray(value).tolist()} is not allowed: each entry {allowed}")
+        raise ValueError(
+            f"{name} = {np.asarray(value).tolist()} is not allowed: each entry {allowed}"
+        )
     return array
 
 
@@ -130,8 +132,9 @@ def regressor_column_rms(model: PRRRobot, references: np.ndarray) -> np.ndarray:
         jac = model.jacobian(pose)
         q_dot = jac @ rate
         q_ddot = jac @ accel + model.jacobian_rate(pose, rate) @ rate
-        regressor = model.regressor(model.inverse_kinematics(pose, check=False), q_dot, q_dot,
-                                    q_ddot, guess=pose)
+        regressor = model.regressor(
+            model.inverse_kinematics(pose, check=False), q_dot, q_dot, q_ddot, guess=pose
+        )
         squares += np.sum(regressor**2, axis=0)
     rms = np.sqrt(squares / (3 * len(references)))
     return np.where(rms > 0, rms, 1.0)
@@ -163,7 +166,7 @@ class Controller:
         return self.estimator is not None and self.estimator.is_oracle
 
     def reset(self, home_pose) -> None:
-        """Start a run: nominal estimates, ``P(0)``, filters at rest; FK warm start ``home_pose``."""
+        """Start a run: nominal estimates, ``P(0)``, filters at rest; FK starts at ``home_pose``."""
         self.state[lay.S_POSE : lay.S_POSE + 3] = np.asarray(home_pose, dtype=float)
         core.reset_state(self.params, self.state)
 
@@ -183,7 +186,9 @@ class Controller:
             self.last_output,
         )
         if status != lay.CONTROL_OK:
-            raise RuntimeError(f"controller step at t = {t:.6g} s failed: {CONTROL_STATUS_TEXT[status]}")
+            raise RuntimeError(
+                f"controller step at t = {t:.6g} s failed: {CONTROL_STATUS_TEXT[status]}"
+            )
         return self.last_output[lay.OUTPUT_BLOCKS["torque"]].copy()
 
     @property
@@ -221,8 +226,9 @@ def pd_controller(
 ) -> Controller:
     """Joint-space PD, ``F_a = -K_p e - K_d e_dot`` (+ nominal inverse dynamics of the reference).
 
-    Default gains (``K_p = 2e5 N/m``, ``K_d = 2e3 N s/m``) give each 22 kg slider a natural
-    frequency near 15 Hz with damping ratio 0.2... see ``docs/controllers.md`` for the choice.
+    Default gains (``K_p = 2e5 N/m``, ``K_d = 2e3 N s/m``) give each 22.1 kg (reflected) slider
+    a natural frequency of 95 rad/s (15 Hz) with damping ratio 0.48: stable on the paper's move
+    at 2.5-40 kHz (see ``docs/controllers.md``). They are ours, not the paper's.
     """
     params = _base_params(model, control_rate, torque_limit)
     params[lay.P_KIND] = lay.KIND_PD
@@ -288,7 +294,9 @@ def as_controller(
         params[lay.P_GAIN_BOUND] = estimator.gain_bound_ratio * max(float(np.max(initial)), 1e-300)
     if estimator.is_oracle:
         if true_theta is None:
-            raise ValueError("estimator.mode = 'oracle' needs the plant's true_theta (simulation only)")
+            raise ValueError(
+                "estimator.mode = 'oracle' needs the plant's true_theta (simulation only)"
+            )
         params[lay.PARAM_BLOCKS["theta_true"]] = np.asarray(true_theta, dtype=float)
     return Controller(kind, model, params, estimator)
 

@@ -200,9 +200,9 @@ def _estimator_update(params, state, buffers, pose_rate, regressor, sliding, out
     _filter_block(state, S_F_FRICTION, S_PREV_FRICTION, friction, alpha)
     # The force was held over the last period, so its filter update is exact.
     for r in range(3):
-        state[S_F_FORCE + r] = alpha * state[S_F_FORCE + r] + (1.0 - alpha) * state[
-            S_APPLIED_FORCE + r
-        ]
+        state[S_F_FORCE + r] = (
+            alpha * state[S_F_FORCE + r] + (1.0 - alpha) * state[S_APPLIED_FORCE + r]
+        )
     # W theta = F[F_a] for the true theta (no acceleration needed).
     prediction = np.empty((3, N_PARAMETERS))
     for r in range(3):
@@ -302,9 +302,10 @@ def controller_step(geom, link_length, params, state, reference, q, q_dot, out):
     regressor = np.zeros((3, N_PARAMETERS))
     kind = int(params[P_KIND])
     if kind == KIND_PD:
-        force[:] = -params[P_GAIN_A : P_GAIN_A + 3] * tracking - params[
-            P_GAIN_B : P_GAIN_B + 3
-        ] * tracking_rate
+        force[:] = (
+            -params[P_GAIN_A : P_GAIN_A + 3] * tracking
+            - params[P_GAIN_B : P_GAIN_B + 3] * tracking_rate
+        )
         if params[P_FEEDFORWARD] != 0.0:
             feedforward = np.empty(3)
             slider_force_into(
@@ -356,4 +357,3 @@ def controller_step(geom, link_length, params, state, reference, q, q_dot, out):
         state[S_APPLIED_FORCE + leg] = force[leg]
     state[S_STEPS] += 1.0
     return CONTROL_OK
-

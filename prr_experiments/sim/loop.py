@@ -162,7 +162,11 @@ def control_sample(
         log_output[k],
     )
     if control != CONTROL_OK:
-        return (RUN_FK_FAILED if control == CONTROL_FK_FAILED else RUN_CONTROLLER_FAILED), control, -1
+        return (
+            (RUN_FK_FAILED if control == CONTROL_FK_FAILED else RUN_CONTROLLER_FAILED),
+            control,
+            -1,
+        )
     for j in range(6):
         log_theta[k, j] = state[S_THETA + j]
         log_gain[k, j] = state[S_GAIN + 7 * j]
@@ -183,7 +187,9 @@ def rk4_period_into(geom, link_length, theta, force, plant_state, period, subste
     k4 = np.empty(6)
     stage = np.empty(6)
     for _ in range(substeps):
-        status = plant_derivative_into(geom, link_length, theta, plant_state, force, buffers, scratch, k1)
+        status = plant_derivative_into(
+            geom, link_length, theta, plant_state, force, buffers, scratch, k1
+        )
         if status != STATUS_OK:
             return status
         for j in range(6):
@@ -241,9 +247,24 @@ def run_closed_loop(
     buffers = new_state_buffers()
     for k in range(n):
         status, detail, leg = control_sample(
-            k, plant_geom, plant_length, limits, strokes, plant_state, sensor, noise,
-            control_geom, control_length, params, state, references,
-            log_plant, log_sensor, log_output, log_theta, log_gain,
+            k,
+            plant_geom,
+            plant_length,
+            limits,
+            strokes,
+            plant_state,
+            sensor,
+            noise,
+            control_geom,
+            control_length,
+            params,
+            state,
+            references,
+            log_plant,
+            log_sensor,
+            log_output,
+            log_theta,
+            log_gain,
         )
         if status != RUN_COMPLETED:
             return status, k, detail, leg

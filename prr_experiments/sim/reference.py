@@ -55,9 +55,24 @@ def run_reference_loop(
     derivative = np.empty(6)
     for k in range(n):
         status, detail, leg = control_sample(
-            k, plant_geom, plant_length, limits, strokes, plant_state, sensor, noise,
-            control_geom, control_length, params, state, references,
-            log_plant, log_sensor, log_output, log_theta, log_gain,
+            k,
+            plant_geom,
+            plant_length,
+            limits,
+            strokes,
+            plant_state,
+            sensor,
+            noise,
+            control_geom,
+            control_length,
+            params,
+            state,
+            references,
+            log_plant,
+            log_sensor,
+            log_output,
+            log_theta,
+            log_gain,
         )
         if status != RUN_COMPLETED:
             return status, k, detail, leg

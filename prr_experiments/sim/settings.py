@@ -13,7 +13,9 @@ def _check(name: str, value: float, low: float, high: float, inclusive_low: bool
     ok = math.isfinite(value) and (value >= low if inclusive_low else value > low) and value <= high
     if not ok:
         bracket = "[" if inclusive_low else "("
-        raise ValueError(f"{name} = {value!r} is not allowed: allowed range {bracket}{low:g}, {high:g}]")
+        raise ValueError(
+            f"{name} = {value!r} is not allowed: allowed range {bracket}{low:g}, {high:g}]"
+        )
 
 
 @dataclass(frozen=True)
@@ -46,11 +48,13 @@ class SensorSettings:
         _check("sim.sensor.velocity_noise", self.velocity_noise, 0.0, 10.0, inclusive_low=True)
         if int(self.encoder_counts) != self.encoder_counts or self.encoder_counts < 0:
             raise ValueError(
-                f"sim.sensor.encoder_counts = {self.encoder_counts!r} is not allowed: an integer >= 0"
+                f"sim.sensor.encoder_counts = {self.encoder_counts!r} is not allowed: "
+                "an integer >= 0"
             )
         if self.velocity not in VELOCITY_SOURCES:
             raise ValueError(
-                f"sim.sensor.velocity = {self.velocity!r} is not allowed; allowed: {list(VELOCITY_SOURCES)}"
+                f"sim.sensor.velocity = {self.velocity!r} is not allowed; "
+                f"allowed: {list(VELOCITY_SOURCES)}"
             )
 
 
@@ -108,7 +112,9 @@ class SimSettings:
     def __post_init__(self) -> None:
         _check("sim.control_rate", self.control_rate, 10.0, 1e6)
         if int(self.substeps) != self.substeps or not 1 <= self.substeps <= 1000:
-            raise ValueError(f"sim.substeps = {self.substeps!r} is not allowed: an integer in [1, 1000]")
+            raise ValueError(
+                f"sim.substeps = {self.substeps!r} is not allowed: an integer in [1, 1000]"
+            )
         if self.integrator not in INTEGRATORS:
             raise ValueError(
                 f"sim.integrator = {self.integrator!r} is not allowed; allowed: {list(INTEGRATORS)}"

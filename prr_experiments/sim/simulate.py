@@ -181,8 +181,16 @@ def simulate(
             *common, sensor, noise, *control, logs, period, settings.rtol, settings.atol
         )
     return _assemble(
-        times, references, logs, int(status), int(done), int(detail), int(leg),
-        controller, theta_loaded, settings,
+        times,
+        references,
+        logs,
+        int(status),
+        int(done),
+        int(detail),
+        int(leg),
+        controller,
+        theta_loaded,
+        settings,
     )
 
 

@@ -21,7 +21,14 @@ PAPER_REFERENCES = reference_samples(tr.paper(), sample_times(0.03, 10_000.0))
 def _fields(result):
     return {
         name: getattr(result, name)
-        for name in ("pose", "torque", "theta_hat", "gain_diagonal", "tracking_error", "sliding_variable")
+        for name in (
+            "pose",
+            "torque",
+            "theta_hat",
+            "gain_diagonal",
+            "tracking_error",
+            "sliding_variable",
+        )
     }
 
 
@@ -37,7 +44,9 @@ def test_as_with_zero_gamma_is_plain_adaptive_exactly(robot: PRRRobot):
     for name, value in _fields(runs[0]).items():
         np.testing.assert_array_equal(value, getattr(runs[1], name), err_msg=name)
     # ... and the synchronization term does change the A-S run.
-    synchronized = simulate(robot, as_controller(robot, references=PAPER_REFERENCES), tr.paper(), payload=payload)
+    synchronized = simulate(
+        robot, as_controller(robot, references=PAPER_REFERENCES), tr.paper(), payload=payload
+    )
     assert not np.array_equal(synchronized.torque, runs[1].torque)
 
 
@@ -51,13 +60,18 @@ def test_controller_replayed_on_recorded_measurements_gives_the_same_torques(rob
         make = as_controller if kind == "as" else adaptive_controller
         return make(robot, references=PAPER_REFERENCES)
 
-    settings = SimSettings(sensor=SensorSettings(position_noise=1e-6, encoder_counts=4096, velocity="difference", seed=3))
+    settings = SimSettings(
+        sensor=SensorSettings(
+            position_noise=1e-6, encoder_counts=4096, velocity="difference", seed=3
+        )
+    )
     result = simulate(robot, build(), tr.paper(), settings, PayloadSettings(mass=1.0))
     assert result.ok
     replay = build()
     replay.reset(result.pose_desired[0])
-    references = np.hstack([result.pose_desired, result.pose_rate_desired,
-                            tr.paper().evaluate(result.time)[2]])
+    references = np.hstack(
+        [result.pose_desired, result.pose_rate_desired, tr.paper().evaluate(result.time)[2]]
+    )
     torques = np.array(
         [
             replay.step(t, reference, q, q_dot)
@@ -101,14 +115,25 @@ def test_spectral_norm_by_power_iteration():
 @pytest.mark.parametrize(
     ("make", "message"),
     [
-        (lambda r: as_controller(r, sliding_gain=-1.0, references=PAPER_REFERENCES), r"K_r = -1.0 is not allowed"),
-        (lambda r: as_controller(r, error_gain=0.0, references=PAPER_REFERENCES), r"Lambda = 0.0 is not allowed"),
-        (lambda r: as_controller(r, sync_gain=[1, 1, 0], references=PAPER_REFERENCES), r"K_C = \[1, 1, 0\] is not allowed"),
+        (
+            lambda r: as_controller(r, sliding_gain=-1.0, references=PAPER_REFERENCES),
+            r"K_r = -1.0 is not allowed",
+        ),
+        (
+            lambda r: as_controller(r, error_gain=0.0, references=PAPER_REFERENCES),
+            r"Lambda = 0.0 is not allowed",
+        ),
+        (
+            lambda r: as_controller(r, sync_gain=[1, 1, 0], references=PAPER_REFERENCES),
+            r"K_C = \[1, 1, 0\] is not allowed",
+        ),
         (lambda r: pd_controller(r, position_gain=0.0), r"position_gain = 0.0 is not allowed"),
         (lambda r: pd_controller(r, control_rate=-5.0), r"control_rate = -5.0 is not allowed"),
         (lambda r: as_controller(r), r"needs `references`"),
         (
-            lambda r: as_controller(r, estimator=EstimatorSettings(mode="oracle"), references=PAPER_REFERENCES),
+            lambda r: as_controller(
+                r, estimator=EstimatorSettings(mode="oracle"), references=PAPER_REFERENCES
+            ),
             "needs the plant's true_theta",
         ),
     ],

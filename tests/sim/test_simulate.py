@@ -27,13 +27,19 @@ def test_pose_error_scales_with_the_control_period(robot):
 def test_rk4_converges_to_the_adaptive_reference(robot):
     rate = 10_000.0
     reference = simulate(
-        robot, _exact_as(robot, rate), tr.paper(), SimSettings(control_rate=rate, integrator="scipy")
+        robot,
+        _exact_as(robot, rate),
+        tr.paper(),
+        SimSettings(control_rate=rate, integrator="scipy"),
     )
     assert reference.ok and reference.metadata["integrator"] == "scipy"
     differences = []
     for substeps in (1, 2, 4):
         result = simulate(
-            robot, _exact_as(robot, rate), tr.paper(), SimSettings(control_rate=rate, substeps=substeps)
+            robot,
+            _exact_as(robot, rate),
+            tr.paper(),
+            SimSettings(control_rate=rate, substeps=substeps),
         )
         differences.append(np.max(np.abs(result.pose - reference.pose)))
     # Fourth order: each halving of the step divides the difference by about 16.
@@ -46,13 +52,23 @@ def test_same_config_twice_gives_identical_arrays(robot):
     settings = SimSettings(sensor=SensorSettings(position_noise=2e-6, velocity_noise=1e-4, seed=7))
     references = reference_samples(tr.paper(), sample_times(0.03, 10_000.0))
     runs = [
-        simulate(robot, as_controller(robot, references=references), tr.paper(), settings, PayloadSettings(mass=1.0))
+        simulate(
+            robot,
+            as_controller(robot, references=references),
+            tr.paper(),
+            settings,
+            PayloadSettings(mass=1.0),
+        )
         for _ in range(2)
     ]
-    for left, right in zip(runs[0].to_dataframe().items(), runs[1].to_dataframe().items(), strict=True):
+    for left, right in zip(
+        runs[0].to_dataframe().items(), runs[1].to_dataframe().items(), strict=True
+    ):
         assert left[0] == right[0]
         np.testing.assert_array_equal(left[1].to_numpy(), right[1].to_numpy())
-    other_seed = SimSettings(sensor=SensorSettings(position_noise=2e-6, velocity_noise=1e-4, seed=8))
+    other_seed = SimSettings(
+        sensor=SensorSettings(position_noise=2e-6, velocity_noise=1e-4, seed=8)
+    )
     third = simulate(robot, as_controller(robot, references=references), tr.paper(), other_seed)
     assert not np.array_equal(third.torque, runs[0].torque)
 
@@ -82,7 +98,9 @@ def test_composite_estimator_converges_faster_than_gradient(robot):
 
     times = {}
     for mode in ("composite", "gradient"):
-        controller = as_controller(robot, estimator=EstimatorSettings(mode=mode), references=references)
+        controller = as_controller(
+            robot, estimator=EstimatorSettings(mode=mode), references=references
+        )
         result = simulate(robot, controller, trajectory, settings, payload)
         assert result.ok
         times[mode] = time_within(result)
@@ -93,7 +111,9 @@ def test_composite_estimator_converges_faster_than_gradient(robot):
 def test_payload_step_changes_the_plant_at_its_time(robot):
     trajectory = tr.paper()
     base = simulate(robot, pd_controller(robot), trajectory)
-    stepped = simulate(robot, pd_controller(robot), trajectory, payload=PayloadSettings(mass=2.0, step_time=0.01))
+    stepped = simulate(
+        robot, pd_controller(robot), trajectory, payload=PayloadSettings(mass=2.0, step_time=0.01)
+    )
     before = base.time <= 0.01
     np.testing.assert_array_equal(stepped.pose[before], base.pose[before])
     assert np.max(np.abs(stepped.pose[~before] - base.pose[~before])) > 1e-6
@@ -114,10 +134,20 @@ def test_encoder_quantization(robot):
 
 
 def _stroke_limited(robot, margin):
-    q = np.array([robot.inverse_kinematics(p) for p in tr.paper().evaluate(np.linspace(0, 0.03, 301))[0]])
+    q = np.array(
+        [robot.inverse_kinematics(p) for p in tr.paper().evaluate(np.linspace(0, 0.03, 301))[0]]
+    )
     g = robot.geometry
     limits = np.c_[q.min(0) - margin, q.max(0) + margin]
-    return PRRRobot(RobotGeometry(g.guide_points, g.guide_directions, g.platform_joints, g.link_length, stroke_limits=limits))
+    return PRRRobot(
+        RobotGeometry(
+            g.guide_points,
+            g.guide_directions,
+            g.platform_joints,
+            g.link_length,
+            stroke_limits=limits,
+        )
+    )
 
 
 def _overshooting_pd(robot):
@@ -127,11 +157,27 @@ def _overshooting_pd(robot):
 @pytest.mark.parametrize(
     ("case", "status", "reason"),
     [
-        ("diverged", "diverged", r"diverged at t = 0.0021 s: the platform speed exceeds sim.divergence_speed"),
+        (
+            "diverged",
+            "diverged",
+            r"diverged at t = 0.0021 s: the platform speed exceeds sim.divergence_speed",
+        ),
         ("stroke", "left_workspace", r"left_workspace at t = [0-9.]+ s: slider \d left its stroke"),
-        ("guide", "singular", r"singular at t = [0-9.]+ s: link \d is nearly perpendicular to its guide"),
-        ("platform", "singular", r"singular at t = [0-9.]+ s: the platform is at a type ii singularity"),
-        ("fk", "fk_failed", r"fk_failed at t = 0 s: the controller's forward kinematics did not converge"),
+        (
+            "guide",
+            "singular",
+            r"singular at t = [0-9.]+ s: link \d is nearly perpendicular to its guide",
+        ),
+        (
+            "platform",
+            "singular",
+            r"singular at t = [0-9.]+ s: the platform is at a type ii singularity",
+        ),
+        (
+            "fk",
+            "fk_failed",
+            r"fk_failed at t = 0 s: the controller's forward kinematics did not converge",
+        ),
     ],
 )
 def test_failures_are_run_statuses_with_reasons(robot, case, status, reason):
@@ -176,7 +222,10 @@ def test_controller_rate_must_match(robot):
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"control_rate": 0.0}, r"sim.control_rate = 0.0 is not allowed: allowed range \(10, 1e\+06\]"),
+        (
+            {"control_rate": 0.0},
+            r"sim.control_rate = 0.0 is not allowed: allowed range \(10, 1e\+06\]",
+        ),
         ({"substeps": 0}, "sim.substeps = 0 is not allowed"),
         ({"integrator": "euler"}, "sim.integrator = 'euler' is not allowed"),
         ({"duration": -1.0}, "sim.duration = -1.0 is not allowed"),
