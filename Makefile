@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/prr-demo
+	$(BIN)/prr-run
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

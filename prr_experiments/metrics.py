@@ -42,6 +42,27 @@ def relative_error(estimate: np.ndarray, truth: np.ndarray) -> np.ndarray:
     return (np.asarray(estimate) - np.asarray(truth)) / np.abs(truth)
 
 
+def axis_key(axis: str, statistic: str) -> str:
+    """Name of a pose-error metric, e.g. ``x_err_max_mm``."""
+    return f"{axis}_err_{statistic}_{AXIS_UNIT[axis]}"
+
+
+def objective_names() -> list[str]:
+    """Every numeric metric a sweep can optimise (keys of :func:`run_metrics`)."""
+    names = [axis_key(axis, stat) for axis in AXES for stat in ("max", "rms", "final")]
+    names += [f"torque{motor}_max_Nm" for motor in (1, 2, 3)]
+    names += [
+        "torque_max_Nm",
+        "position_err_rms_mm",
+        "position_err_max_mm",
+        "control_effort_N2m2s",
+        "sync_err_rms_mm_s",
+        "tracking_err_rms_mm",
+    ]
+    names += [f"theta_{name}_final_rel_err" for name in PARAMETER_NAMES]
+    return names
+
+
 def run_metrics(result) -> dict[str, float | str | bool]:
     """Every metric of a :class:`~prr_experiments.sim.SimulationResult`, flat, report units."""
     metrics: dict[str, float | str | bool] = {
@@ -59,10 +80,12 @@ def run_metrics(result) -> dict[str, float | str | bool]:
     error = result.pose_error
     for j, axis in enumerate(AXES):
         scaled = error[:, j] * AXIS_SCALE[axis]
-        unit = AXIS_UNIT[axis]
-        metrics[f"{axis}_err_max_{unit}"] = float(signed_max(scaled))
-        metrics[f"{axis}_err_rms_{unit}"] = float(rms(scaled))
-        metrics[f"{axis}_err_final_{unit}"] = float(scaled[-1])
+        metrics[axis_key(axis, "max")] = float(signed_max(scaled))
+        metrics[axis_key(axis, "rms")] = float(rms(scaled))
+        metrics[axis_key(axis, "final")] = float(scaled[-1])
+    position_error = np.linalg.norm(error[:, :2], axis=1) * 1e3
+    metrics["position_err_rms_mm"] = float(rms(position_error))
+    metrics["position_err_max_mm"] = float(np.max(position_error))
     peak = np.max(np.abs(result.torque), axis=0)
     for motor in range(3):
         metrics[f"torque{motor + 1}_max_Nm"] = float(peak[motor])

@@ -1,0 +1,52 @@
+# prr-run: the paper's experiment by default (A-S on the paper's move, Table 1 parameters).
+# Every value in SI units (m, rad, kg, s, N, N*m). Schema: prr_experiments/config/schema.py.
+defaults:
+  - config_schema
+  - robot: prr_default
+  - payload: none
+  - trajectory: paper
+  - controller: as
+  - estimator: composite
+  - sim: default
+  - _self_
+  - experiment: null
+
+experiment_name: paper
+# Metric returned to sweepers (a key of metrics.json).
+objective: position_err_rms_mm
+
+hydra:
+  run:
+    dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}_${controller.name}
+  sweep:
+    # Microseconds: two sweeps started in the same second never share a directory.
+    dir: outputs/sweeps/${now:%Y-%m-%d_%H-%M-%S-%f}
+    subdir: ${hydra.job.num}
+  job:
+    chdir: false
+  help:
+    app_name: prr-run
+    header: |
+      prr-run: simulate a P-R-R planar parallel manipulator under adaptive synchronization
+      (A-S), plain adaptive or PD control, as in "Adaptive Synchronization Control of a Planar
+      Parallel Manipulator". With no arguments it runs the paper's experiment and prints our
+      results beside the paper's Table 2.
+    footer: |
+      Examples:
+        prr-run controller=pd sim.control_rate=20000
+        prr-run payload=one_kg estimator.prediction=oracle
+        prr-run --multirun controller=as,adaptive,pd sim.control_rate=5000,10000,20000
+      Outputs go to outputs/runs/<timestamp>_<controller>/ (sweeps: outputs/sweeps/...).
+      Powered by Hydra (https://hydra.cc); use --hydra-help for Hydra's own options.
+    template: |
+      ${hydra.help.header}
+      == Config groups ==
+      Choose one option of each group (group=option):
+
+      $APP_CONFIG_GROUPS
+      == Config ==
+      Override anything (key=value), e.g. controller.K_r=20:
+
+      $CONFIG
+
+      ${hydra.help.footer}

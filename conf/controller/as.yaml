@@ -1,0 +1,9 @@
+# Adaptive synchronization (paper eqs. 8-15). Gains from the paper's section IV (identity
+# matrices, SI units assumed); K_C is not given: identity. docs/controllers.md has the
+# equations as implemented and every deviation.
+name: as
+K_r: 18.0
+K_e: 50.4
+Gamma: 1.03
+Lambda: 0.04
+K_C: 1.0

@@ -1,0 +1,118 @@
+"""``prr-run``: the Hydra app. A thin wrapper: :func:`main` composes the config and calls
+:func:`run_job`, which calls :func:`prr_experiments.experiment.run_experiment`."""
+
+from __future__ import annotations
+
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
+from omegaconf import DictConfig, OmegaConf
+
+from prr_experiments.config.build import ConfigError
+from prr_experiments.config.schema import register_configs
+from prr_experiments.experiment import ExperimentOutcome, run_experiment
+from prr_experiments.io import write_figure, write_json, write_parquet
+from prr_experiments.metrics import objective_names
+from prr_experiments.paper import TABLE_2, TABLE_2_SOURCE
+
+register_configs()
+
+SUMMARY_ROWS = (
+    ("max x error (mm)", "x_err_max_mm"),
+    ("max y error (mm)", "y_err_max_mm"),
+    ("max phi error (deg)", "phi_err_max_deg"),
+    ("max motor torque (N*m)", "torque_max_Nm"),
+)
+
+
+def summary_table(metrics: dict) -> str:
+    """Our Table-2 values beside the paper's, as aligned text."""
+    lines = [f"{'':26s}{'ours':>12s}{'paper':>12s}"]
+    for label, key in SUMMARY_ROWS:
+        ours = metrics.get(key, math.nan)
+        lines.append(f"{label:26s}{ours:12.3f}{TABLE_2[key]:12.3f}")
+    lines.append(f"(paper: {TABLE_2_SOURCE})")
+    return "\n".join(lines)
+
+
+def write_run_outputs(run_dir: Path, outcome: ExperimentOutcome, cfg: DictConfig) -> None:
+    """Time series, figures, then ``metrics.json`` last: its presence marks a finished run."""
+    result = outcome.result
+    if cfg.output.timeseries:
+        write_parquet(run_dir / "timeseries.parquet", result.to_dataframe())
+    if cfg.output.figures and result.time.size > 1:
+        import matplotlib.pyplot as plt
+
+        from prr_experiments.plotting import FIGURES
+
+        for name, make in FIGURES.items():
+            figure = make(result)
+            write_figure(run_dir / name, figure)
+            plt.close(figure)
+    write_json(run_dir / "metrics.json", outcome.metrics)
+
+
+def _remove_failed_run_dir(run_dir: Path) -> None:
+    """Remove a run directory that holds only Hydra's own files (config, log)."""
+    if not run_dir.is_dir():
+        return
+    leftovers = [p for p in run_dir.iterdir() if p.name != ".hydra" and p.suffix != ".log"]
+    if not leftovers:
+        shutil.rmtree(run_dir, ignore_errors=True)
+
+
+def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
+    """One job: run, write outputs, print the summary; return the sweep objective."""
+    try:
+        if cfg.objective not in objective_names():
+            raise ConfigError(
+                f"objective = {cfg.objective!r} is not allowed; allowed: {objective_names()}"
+            )
+        outcome = run_experiment(cfg)
+    except ConfigError as error:
+        if not multirun:
+            print(f"prr-run: error: {error}", file=sys.stderr)
+            _remove_failed_run_dir(run_dir)
+            sys.exit(2)
+        metrics = {"status": "invalid_config", "reason": str(error)}
+        write_json(run_dir / "metrics.json", metrics)
+        print(f"prr-run: job {run_dir.name}: invalid config: {error}", file=sys.stderr)
+        return math.inf
+    except Exception as error:  # noqa: BLE001 - a sweep must never lose its other runs
+        if not multirun:
+            raise
+        write_json(run_dir / "metrics.json", {"status": "failed", "reason": repr(error)})
+        print(f"prr-run: job {run_dir.name}: failed: {error!r}", file=sys.stderr)
+        return math.inf
+    write_run_outputs(run_dir, outcome, cfg)
+    metrics = outcome.metrics
+    label = f"{metrics['controller']} on trajectory {cfg.trajectory.name}, "
+    label += f"{cfg.sim.control_rate / 1e3:g} kHz, payload {cfg.payload.mass:g} kg, "
+    label += f"estimator {metrics['estimator']}"
+    if metrics["oracle"]:
+        label += " (ORACLE: uses the true parameters, simulation only)"
+    status = metrics["status"]
+    print(f"prr-run: {label}: {status}" + (f" ({metrics['reason']})" if metrics["reason"] else ""))
+    if not multirun:
+        print(summary_table(metrics))
+        print(f"outputs: {run_dir}")
+    if status != "completed":
+        return math.inf
+    return float(metrics[cfg.objective])
+
+
+@hydra.main(version_base="1.3", config_path="pkg://prr_experiments.conf", config_name="config")
+def main(cfg: DictConfig) -> float:
+    """Entry point of ``prr-run`` (see ``prr-run --help``)."""
+    hydra_cfg = HydraConfig.get()
+    OmegaConf.set_readonly(cfg, True)
+    return run_job(cfg, Path(hydra_cfg.runtime.output_dir), hydra_cfg.mode == RunMode.MULTIRUN)
+
+
+if __name__ == "__main__":
+    main()

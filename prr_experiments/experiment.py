@@ -1,0 +1,88 @@
+"""Run one experiment from a config: the plain function behind ``prr-run``.
+
+>>> from prr_experiments.experiment import load_config, run_experiment
+>>> outcome = run_experiment(load_config(["controller=pd"]))  # doctest: +SKIP
+>>> outcome.metrics["x_err_max_mm"]  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from omegaconf import DictConfig
+
+from prr_experiments.config.build import (
+    BuiltExperiment,
+    ConfigError,
+    build_controller,
+    build_payload,
+    build_robot,
+    build_sim,
+    build_trajectory,
+)
+from prr_experiments.metrics import run_metrics
+from prr_experiments.sim import SimulationResult, simulate
+from prr_experiments.sim.simulate import check_reference, reference_samples, sample_times
+from prr_experiments.trajectories import TrajectoryError
+
+#: Reference sampling rate (Hz) for scaling the estimator's P(0) by regressor column RMS.
+SCALING_RATE = 2_000.0
+
+
+@dataclass
+class ExperimentOutcome:
+    """A run's result object, its metrics and what it was built from."""
+
+    result: SimulationResult
+    metrics: dict
+    built: BuiltExperiment
+
+
+def build_experiment(cfg: DictConfig) -> BuiltExperiment:
+    """Build and check everything (raises :class:`ConfigError` before any simulation)."""
+    robot = build_robot(cfg.robot)
+    payload = build_payload(cfg.payload)
+    trajectory = build_trajectory(cfg.trajectory)
+    settings = build_sim(cfg.sim)
+    duration = settings.duration or trajectory.duration + settings.settle_time
+    times = sample_times(duration, settings.control_rate)
+    references = reference_samples(trajectory, times)
+    try:
+        check_reference(robot, settings, times, references)
+    except TrajectoryError as error:
+        raise ConfigError(f"trajectory (kind {cfg.trajectory.kind!r}): {error}") from error
+    try:
+        true_theta = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
+    except ValueError as error:
+        raise ConfigError(f"payload makes the model invalid: {error}") from error
+    scaling = None
+    if cfg.controller.name != "pd" and cfg.estimator.adapt and cfg.estimator.initial_gain is None:
+        scaling_times = sample_times(duration, min(SCALING_RATE, settings.control_rate))
+        scaling = reference_samples(trajectory, scaling_times)
+    controller = build_controller(
+        cfg, robot, settings.control_rate, scaling, true_theta, settings.torque_limit
+    )
+    return BuiltExperiment(robot, trajectory, controller, settings, payload)
+
+
+def run_experiment(cfg: DictConfig) -> ExperimentOutcome:
+    """Build, simulate and measure one experiment. Simulation failures are a run status."""
+    built = build_experiment(cfg)
+    result = simulate(
+        built.robot, built.controller, built.trajectory, built.settings, built.payload
+    )
+    return ExperimentOutcome(result, run_metrics(result), built)
+
+
+def load_config(overrides: list[str] | None = None, config_dir: str | None = None) -> DictConfig:
+    """Compose the config as ``prr-run`` would, for notebooks (Hydra's compose API)."""
+    from hydra import compose, initialize_config_dir, initialize_config_module
+
+    from prr_experiments.config.schema import register_configs
+
+    register_configs()
+    if config_dir is None:
+        with initialize_config_module("prr_experiments.conf", version_base="1.3"):
+            return compose("config", overrides=list(overrides or []))
+    with initialize_config_dir(config_dir, version_base="1.3"):
+        return compose("config", overrides=list(overrides or []))
