@@ -169,7 +169,8 @@ def build_sim(cfg: DictConfig) -> SimSettings:
 def build_estimator(cfg: DictConfig) -> EstimatorSettings:
     if cfg.prediction not in PREDICTIONS:
         raise ConfigError(
-            f"estimator.prediction = {cfg.prediction!r} is not allowed; allowed: {list(PREDICTIONS)}"
+            f"estimator.prediction = {cfg.prediction!r} is not allowed; "
+            f"allowed: {list(PREDICTIONS)}"
         )
     if not cfg.adapt:
         mode = "none"

@@ -1,0 +1,92 @@
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from prr_experiments.experiment import load_config, run_experiment
+from prr_experiments.paper import TABLE_2
+
+
+def _only_run_dir(root):
+    runs = [path.parent for path in root.rglob("metrics.json")]
+    assert len(runs) == 1, runs
+    return runs[0]
+
+
+def test_default_run_writes_every_output_and_prints_table_2(cli):
+    process = cli()
+    assert process.returncode == 0, process.stderr
+    run_dir = _only_run_dir(cli.cwd / "outputs" / "runs")
+    assert run_dir.name.endswith("_as")
+    for name in (
+        "timeseries.parquet",
+        "fig2_pose.png",
+        "fig3_pose_error.png",
+        "fig4_torque.png",
+        "parameters.png",
+        ".hydra/config.yaml",
+    ):
+        assert (run_dir / name).is_file(), name
+    metrics = json.loads((run_dir / "metrics.json").read_text())
+    assert metrics["status"] == "completed" and metrics["controller"] == "as"
+    # The console table shows these very numbers beside the paper's.
+    row = next(line for line in process.stdout.splitlines() if line.startswith("max x error (mm)"))
+    assert row.split()[-2:] == [f"{metrics['x_err_max_mm']:.3f}", f"{TABLE_2['x_err_max_mm']:.3f}"]
+    frame = pd.read_parquet(run_dir / "timeseries.parquet")
+    assert len(frame) == metrics["samples"] == 301
+    error_mm = (frame["x"] - frame["x_d"]).to_numpy() * 1e3
+    assert error_mm[np.argmax(np.abs(error_mm))] == pytest.approx(metrics["x_err_max_mm"])
+    assert not list(run_dir.glob("*.tmp")) and not list(run_dir.glob(".*.tmp"))
+
+
+def test_python_api_runs_the_same_experiment(cli):
+    process = cli("controller=pd", "output.figures=false")
+    assert process.returncode == 0, process.stderr
+    metrics = json.loads((_only_run_dir(cli.cwd / "outputs") / "metrics.json").read_text())
+    outcome = run_experiment(load_config(["controller=pd"]))
+    assert outcome.metrics["x_err_max_mm"] == metrics["x_err_max_mm"]
+    assert outcome.result.controller == "pd"
+
+
+def test_help_lists_groups_and_cfg_job_prints_the_config(cli):
+    help_text = cli("--help").stdout
+    assert "controller: adaptive, as, pd" in help_text
+    assert "estimator: composite, gradient, none, oracle" in help_text
+    job = cli("--cfg", "job", "controller=pd")
+    assert job.returncode == 0 and "name: pd" in job.stdout and "K_p: 200000.0" in job.stdout
+    assert not (cli.cwd / "outputs").exists()
+
+
+def test_shell_completion_script(cli):
+    process = cli("-sc", "install=bash")
+    assert process.returncode == 0
+    assert "complete" in process.stdout and "prr-run" in process.stdout
+
+
+def test_user_config_dir_adds_options(cli, tmp_path):
+    user = tmp_path / "my_conf" / "controller"
+    user.mkdir(parents=True)
+    (user / "soft_pd.yaml").write_text("name: pd\nK_p: 1.0e5\nK_d: 1.5e3\nfeedforward: true\n")
+    process = cli(
+        "--config-dir", str(tmp_path / "my_conf"), "controller=soft_pd", "output.figures=false"
+    )
+    assert process.returncode == 0, process.stderr
+    config = (_only_run_dir(cli.cwd / "outputs") / ".hydra" / "config.yaml").read_text()
+    assert "K_p: 100000.0" in config
+
+
+def test_multirun_keeps_going_past_a_bad_job(cli):
+    process = cli(
+        "--multirun",
+        "controller=pd",
+        "controller.K_p=-1,2e5",
+        "output.figures=false",
+        "hydra.sweep.dir=sweep",
+    )
+    assert process.returncode == 0, process.stderr
+    statuses = sorted(
+        json.loads(path.read_text())["status"]
+        for path in (cli.cwd / "sweep").glob("*/metrics.json")
+    )
+    assert statuses == ["completed", "invalid_config"]
