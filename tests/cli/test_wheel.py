@@ -1,0 +1,69 @@
+"""conf/ works from a non-editable wheel installed in a fresh venv, run from elsewhere."""
+
+import json
+import site
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.cli.conftest import run_cli
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.slow
+def test_wheel_in_a_fresh_venv(tmp_path):
+    wheels = tmp_path / "wheels"
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--no-deps",
+            "-w",
+            str(wheels),
+            str(ROOT),
+        ],
+        check=True,
+        capture_output=True,
+        timeout=600,
+    )
+    wheel = next(wheels.glob("prr_experiments-*.whl"))
+    venv = tmp_path / "fresh"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=300)
+    python = venv / "bin" / "python"
+    subprocess.run(
+        [str(python), "-m", "pip", "install", "--quiet", "--no-deps", str(wheel)],
+        check=True,
+        capture_output=True,
+        timeout=600,
+    )
+    # Dependencies come from this test environment's site-packages (a .pth file adds the
+    # directory without running its .pth files, so this checkout's editable install stays out).
+    fresh_site = next((venv / "lib").glob("python3*/site-packages"))
+    (fresh_site / "dependencies.pth").write_text("\n".join(site.getsitepackages()) + "\n")
+    where = subprocess.run(
+        [
+            str(python),
+            "-c",
+            "import prr_experiments as p, prr_experiments.conf as c; print(p.__file__, c.__file__)",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=tmp_path,
+    ).stdout.split()
+    assert all(str(venv) in path for path in where), where
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    prr_run = venv / "bin" / "prr-run"
+    process = run_cli(["output.figures=false", "controller=adaptive"], elsewhere, prr_run)
+    assert process.returncode == 0, process.stderr
+    metrics_file = next((elsewhere / "outputs" / "runs").glob("*_adaptive/metrics.json"))
+    assert json.loads(metrics_file.read_text())["status"] == "completed"
+    listing = run_cli(["--help"], elsewhere, prr_run).stdout
+    assert "trajectory: circle, multisine, paper, paper_eq25_literal, point_to_point" in listing
