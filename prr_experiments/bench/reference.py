@@ -143,7 +143,6 @@ class NumpyController:
 
     def step(self, reference, q, q_dot):
         p, params, model = self.block, self.params, self.model
-        dt = params[lay.P_DT]
         pose_d, rate_d, accel_d = reference[:3], reference[3:6], reference[6:]
         q_d, jac_d, jac_d_rate, _, _ = model.terms(pose_d, rate_d)
         q_d_dot = jac_d @ rate_d
@@ -188,9 +187,10 @@ class NumpyController:
         mode = int(params[lay.P_ESTIMATOR])
         jac_inv_t = np.linalg.inv(jac).T
         momentum = jac_inv_t @ (mass_basis @ pose_rate).T
-        coriolis = np.einsum("kcr,c->kr", bias_basis, pose_rate) - (
-            jac_rate.T @ (jac_inv_t @ (mass_basis @ pose_rate).T)
-        ).T
+        coriolis = (
+            np.einsum("kcr,c->kr", bias_basis, pose_rate)
+            - (jac_rate.T @ (jac_inv_t @ (mass_basis @ pose_rate).T)).T
+        )
         current = np.zeros((3, 3, 6))
         current[0, :, :5] = momentum
         current[1, :, :5] = jac_inv_t @ coriolis.T

@@ -14,9 +14,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from prr_experiments._jit import jit
 from prr_experiments.control import core
 from prr_experiments.control import layout as lay
 from prr_experiments.robot import PARAMETER_NAMES, PRRRobot
+from prr_experiments.robot.dynamics import new_state_buffers, regressor_into, state_terms_into
 
 ESTIMATOR_MODES = {
     "none": lay.ESTIMATOR_NONE,
@@ -120,23 +122,38 @@ class EstimatorSettings:
         return np.array([1.0 if name in self.estimated else 0.0 for name in PARAMETER_NAMES])
 
 
+@jit
+def _regressor_square_sums(geom, link_length, references):
+    """Sum over samples and rows of ``Y(q_d, q_d_dot, q_d_dot, q_d_ddot)**2``, per column."""
+    buffers = new_state_buffers()
+    regressor = np.empty((3, 6))
+    sums = np.zeros(6)
+    for k in range(references.shape[0]):
+        pose = references[k, 0:3]
+        rate = references[k, 3:6]
+        status, _, _ = state_terms_into(geom, link_length, pose, rate, buffers)
+        if status != 0:
+            continue
+        jac = buffers[1]
+        q_dot = jac @ rate
+        q_ddot = jac @ references[k, 6:9] + buffers[2] @ rate
+        regressor_into(buffers, q_dot, q_ddot, regressor)
+        for c in range(6):
+            for r in range(3):
+                sums[c] += regressor[r, c] ** 2
+    return sums
+
+
 def regressor_column_rms(model: PRRRobot, references: np.ndarray) -> np.ndarray:
     """RMS of each column of ``Y(q_d, q_d_dot, q_d_dot, q_d_ddot)`` along ``references``.
 
     ``references`` has shape (n, 9) (``X_d, X_d_dot, X_d_ddot``); a controller knows its own
-    reference in advance, so this is available to a real one too.
+    reference in advance, so this is available to a real one too. Columns that are zero all
+    along get 1 (their parameter is then not excited; ``P(0)`` stays finite).
     """
-    squares = np.zeros(6)
-    for row in references:
-        pose, rate, accel = row[:3], row[3:6], row[6:]
-        jac = model.jacobian(pose)
-        q_dot = jac @ rate
-        q_ddot = jac @ accel + model.jacobian_rate(pose, rate) @ rate
-        regressor = model.regressor(
-            model.inverse_kinematics(pose, check=False), q_dot, q_dot, q_ddot, guess=pose
-        )
-        squares += np.sum(regressor**2, axis=0)
-    rms = np.sqrt(squares / (3 * len(references)))
+    references = np.ascontiguousarray(references, dtype=float)
+    sums = _regressor_square_sums(model.packed_geometry, model.link_length, references)
+    rms = np.sqrt(sums / (3 * len(references)))
     return np.where(rms > 0, rms, 1.0)
 
 

@@ -139,8 +139,8 @@ def platform_acceleration_into(buffers, theta, pose_rate, force, accel_out, scra
     combine_basis_into(theta, mk, mass)
     combine_basis_into(theta, nk, bias)
     friction = theta[FRICTION_INDEX]
-    rhs = np.empty(3)
-    joint_rate = np.empty(3)
+    rhs = scratch[3, 0]
+    joint_rate = scratch[3, 1]
     for leg in range(3):
         joint_rate[leg] = (
             jac[leg, 0] * pose_rate[0] + jac[leg, 1] * pose_rate[1] + jac[leg, 2] * pose_rate[2]

@@ -22,8 +22,14 @@ def test_plant_derivative_agrees(robot, pose, pose_rate):
     force = np.array([300.0, -1200.0, 800.0])
     compiled = np.empty(6)
     plant_derivative_into(
-        robot.packed_geometry, robot.link_length, theta, state, force,
-        new_state_buffers(), np.empty((4, 3, 3)), compiled,
+        robot.packed_geometry,
+        robot.link_length,
+        theta,
+        state,
+        force,
+        new_state_buffers(),
+        np.empty((4, 3, 3)),
+        compiled,
     )
     reference = NumpyModel(robot).plant_derivative(theta, state, force)
     np.testing.assert_allclose(reference, compiled, rtol=1e-10, atol=1e-9)
@@ -51,8 +57,9 @@ def test_controller_steps_agree_on_a_recorded_stream(robot):
         as_controller(robot, references=REFERENCES, estimator=EstimatorSettings(mode="gradient")),
         pd_controller(robot),
     ):
-        result = simulate(robot, controller, tr.paper(), SimSettings(sensor=sensor),
-                          PayloadSettings(mass=1.0))
+        result = simulate(
+            robot, controller, tr.paper(), SimSettings(sensor=sensor), PayloadSettings(mass=1.0)
+        )
         torques = _replay(robot, controller, result)
         np.testing.assert_allclose(torques, result.torque, rtol=1e-8, atol=1e-9)
 

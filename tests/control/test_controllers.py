@@ -168,3 +168,19 @@ def test_oracle_is_labelled(robot):
     result = simulate(robot, controller, tr.paper())
     assert result.oracle and result.estimator == "oracle"
     assert result.to_dataframe().attrs["oracle"] is True
+
+
+def test_regressor_column_rms_matches_the_friendly_api(robot):
+    from prr_experiments.control import regressor_column_rms
+
+    references = reference_samples(tr.MultiSine(duration_s=0.5), sample_times(0.5, 200.0))
+    squares = np.zeros(6)
+    for row in references:
+        pose, rate, accel = row[:3], row[3:6], row[6:]
+        jac = robot.jacobian(pose)
+        q_dot = jac @ rate
+        q_ddot = jac @ accel + robot.jacobian_rate(pose, rate) @ rate
+        q = robot.inverse_kinematics(pose)
+        squares += np.sum(robot.regressor(q, q_dot, q_dot, q_ddot, guess=pose) ** 2, axis=0)
+    expected = np.sqrt(squares / (3 * len(references)))
+    np.testing.assert_allclose(regressor_column_rms(robot, references), expected, rtol=1e-12)
