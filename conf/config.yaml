@@ -14,6 +14,16 @@ defaults:
 experiment_name: paper
 # Metric returned to sweepers (a key of metrics.json).
 objective: position_err_rms_mm
+# Sweeps: resume=true skips jobs that already have a metrics.json (rerun a killed sweep with
+# the same overrides and hydra.sweep.dir=<its directory>).
+resume: false
+output:
+  figures: null      # null: per-run figures for single runs, none inside sweeps
+  timeseries: true
+report:
+  enabled: true      # end-of-sweep report
+  name: null         # null: sweep-<sweep directory name>
+  out_root: reports
 
 hydra:
   run:
@@ -24,6 +34,9 @@ hydra:
     subdir: ${hydra.job.num}
   job:
     chdir: false
+  callbacks:
+    sweep:
+      _target_: prr_experiments.cli.callbacks.SweepCallback
   help:
     app_name: prr-run
     header: |

@@ -74,7 +74,11 @@ def run_experiment(cfg: DictConfig) -> ExperimentOutcome:
     return ExperimentOutcome(result, run_metrics(result), built)
 
 
-def load_config(overrides: list[str] | None = None, config_dir: str | None = None) -> DictConfig:
+def load_config(
+    overrides: list[str] | None = None,
+    config_dir: str | None = None,
+    return_hydra_config: bool = False,
+) -> DictConfig:
     """Compose the config as ``prr-run`` would, for notebooks (Hydra's compose API)."""
     from hydra import compose, initialize_config_dir, initialize_config_module
 
@@ -83,6 +87,6 @@ def load_config(overrides: list[str] | None = None, config_dir: str | None = Non
     register_configs()
     if config_dir is None:
         with initialize_config_module("prr_experiments.conf", version_base="1.3"):
-            return compose("config", overrides=list(overrides or []))
+            return compose("config", list(overrides or []), return_hydra_config)
     with initialize_config_dir(config_dir, version_base="1.3"):
-        return compose("config", overrides=list(overrides or []))
+        return compose("config", list(overrides or []), return_hydra_config)

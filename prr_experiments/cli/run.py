@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import shutil
 import sys
@@ -40,12 +41,15 @@ def summary_table(metrics: dict) -> str:
     return "\n".join(lines)
 
 
-def write_run_outputs(run_dir: Path, outcome: ExperimentOutcome, cfg: DictConfig) -> None:
+def write_run_outputs(
+    run_dir: Path, outcome: ExperimentOutcome, cfg: DictConfig, multirun: bool = False
+) -> None:
     """Time series, figures, then ``metrics.json`` last: its presence marks a finished run."""
     result = outcome.result
     if cfg.output.timeseries:
         write_parquet(run_dir / "timeseries.parquet", result.to_dataframe())
-    if cfg.output.figures and result.time.size > 1:
+    figures = cfg.output.figures if cfg.output.figures is not None else not multirun
+    if figures and result.time.size > 1:
         import matplotlib.pyplot as plt
 
         from prr_experiments.plotting import FIGURES
@@ -68,6 +72,14 @@ def _remove_failed_run_dir(run_dir: Path) -> None:
 
 def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
     """One job: run, write outputs, print the summary; return the sweep objective."""
+    finished = run_dir / "metrics.json"
+    if multirun and cfg.resume and finished.exists():
+        metrics = json.loads(finished.read_text())
+        print(f"prr-run: job {run_dir.name}: finished before ({metrics.get('status')}), skipped")
+        value = metrics.get(cfg.objective)
+        return (
+            float(value) if metrics.get("status") == "completed" and value is not None else math.inf
+        )
     try:
         if cfg.objective not in objective_names():
             raise ConfigError(
@@ -89,7 +101,7 @@ def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
         write_json(run_dir / "metrics.json", {"status": "failed", "reason": repr(error)})
         print(f"prr-run: job {run_dir.name}: failed: {error!r}", file=sys.stderr)
         return math.inf
-    write_run_outputs(run_dir, outcome, cfg)
+    write_run_outputs(run_dir, outcome, cfg, multirun)
     metrics = outcome.metrics
     label = f"{metrics['controller']} on trajectory {cfg.trajectory.name}, "
     label += f"{cfg.sim.control_rate / 1e3:g} kHz, payload {cfg.payload.mass:g} kg, "

@@ -142,8 +142,17 @@ class SimConfig:
 
 @dataclass
 class OutputConfig:
-    figures: bool = True  # per-run PNG figures
+    figures: bool | None = None  # per-run PNG figures; null: on for single runs, off in sweeps
     timeseries: bool = True  # timeseries.parquet
+
+
+@dataclass
+class ReportConfig:
+    """The end-of-sweep report (``prr-report`` builds the same from disk at any time)."""
+
+    enabled: bool = True
+    name: str | None = None  # null: sweep-<sweep directory name>
+    out_root: str = "reports"
 
 
 @dataclass
@@ -157,7 +166,9 @@ class ExperimentConfig:
     estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     output: OutputConfig = field(default_factory=OutputConfig)
+    report: ReportConfig = field(default_factory=ReportConfig)
     experiment_name: str = "paper"
+    resume: bool = False  # in a sweep: skip jobs whose metrics.json already exists
     objective: str = "position_err_rms_mm"  # metric returned to sweepers
 
 

@@ -1,0 +1,30 @@
+import json
+import math
+
+import optuna
+
+from prr_experiments.cli.tune import best_feasible, record, tune
+from prr_experiments.reports.sweep import _tuned_section
+
+
+def test_tuning_respects_the_torque_limit_resumes_and_records(tmp_path):
+    storage = f"sqlite:///{tmp_path}/tune.db"
+    study = tune("pd", trials=4, storage=storage, study_name="pd-test", torque_limit=25.0)
+    assert len(study.trials) == 4
+    # The first trial is the documented default gains.
+    assert study.trials[0].params == {"K_p": 2.0e5, "K_d": 2.0e3}
+    best = best_feasible(study)
+    assert best is not None and best.user_attrs["torque_max_Nm"] <= 25.0
+    assert best.value <= study.trials[0].value  # never worse than the defaults
+    for trial in study.trials:
+        feasible = trial.user_attrs["torque_excess_Nm"] <= 0
+        assert feasible == (trial.user_attrs.get("torque_max_Nm", math.inf) <= 25.0)
+    # Same storage and name: the study resumes.
+    resumed = tune("pd", trials=2, storage=storage, study_name="pd-test", torque_limit=25.0)
+    assert len(resumed.trials) == 6
+    assert len(optuna.load_study(study_name="pd-test", storage=storage).trials) == 6
+    path = record(tmp_path, resumed, best_feasible(resumed))
+    entry = json.loads(path.read_text())["pd"]
+    assert entry["trials"] == 6 and entry["torque_limit_Nm"] == 25.0
+    section = _tuned_section(path)
+    assert section.tables[0]["controller"].tolist() == ["pd"]
