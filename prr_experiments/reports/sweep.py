@@ -316,6 +316,17 @@ def _tuned_section(path: Path) -> Section | None:
         )
     table = pd.DataFrame(rows)
     section.tables.append(table)
+    edges = _gains_at_edges(tuned)
+    if edges:
+        section.text.append(
+            "- At the edge of the search range (within a factor 1.25 of a bound; a wider range "
+            "might do better): " + "; ".join(edges) + "."
+        )
+    trials = sorted({entry["trials"] for entry in tuned.values()})
+    section.text.append(
+        f"- With {', '.join(map(str, trials))} trials per controller, differences of a few "
+        "percent between the tuned controllers may not survive more trials."
+    )
     if len(rows) > 1:
         objective = next(iter(tuned.values()))["objective"]
         best, runner_up = rows[0], rows[1]
@@ -325,6 +336,60 @@ def _tuned_section(path: Path) -> Section | None:
             f"than {runner_up['controller']} ({runner_up[objective]:.4g})."
         )
     return section
+
+
+def _gains_at_edges(tuned: dict) -> list[str]:
+    from prr_experiments.cli.tune import SEARCH_SPACES
+
+    edges = []
+    for controller, entry in tuned.items():
+        for gain, value in entry["gains"].items():
+            low, high = SEARCH_SPACES.get(controller, {}).get(gain, (0.0, math.inf))
+            if value < 1.25 * low or value > high / 1.25:
+                edges.append(f"{controller} {gain} = {value:.4g} (range {low:g} to {high:g})")
+    return edges
+
+
+def _conclusion(pairs: pd.DataFrame, condition: list[str], tuned_path: Path) -> list[str]:
+    """The report's answer in a few sentences, every number computed here."""
+    lines = []
+    if not pairs.empty:
+        medians = {axis: pairs[f"ratio {axis} max"].median() for axis in ("x", "y", "phi")}
+        text = (
+            "With fixed gains, adding the synchronization error (A-S against plain adaptive) "
+            "changes the maximum pose error by a median of "
+            + ", ".join(f"{(ratio - 1) * 100:+.1f} % in {axis}" for axis, ratio in medians.items())
+            + f" over {len(pairs)} paired runs."
+        )
+        effects = []
+        for column in condition:
+            label = _label(column)
+            if label not in pairs:
+                continue
+            by_value = pairs.groupby(label)["ratio x max"].median()
+            if by_value.max() - by_value.min() >= 0.01:
+                effects.append(
+                    f"{label} (x: {(by_value.min() - 1) * 100:+.1f} % at {_fmt(by_value.idxmin())}, "
+                    f"{(by_value.max() - 1) * 100:+.1f} % at {_fmt(by_value.idxmax())})"
+                )
+            else:
+                effects.append(f"not on {label}")
+        if effects:
+            text += " The benefit depends on " + "; ".join(effects) + "."
+        lines.append(text)
+    if tuned_path.exists():
+        tuned = json.loads(tuned_path.read_text())
+        if len(tuned) > 1:
+            ordered = sorted(tuned.items(), key=lambda item: item[1]["value"])
+            best_value = ordered[0][1]["value"]
+            objective = ordered[0][1]["objective"]
+            lines.append(
+                "With each controller's gains tuned under the same torque limit, the "
+                f"{objective} is "
+                + ", ".join(f"{name} {entry['value']:.4g}" for name, entry in ordered)
+                + f": the worst is {ordered[-1][1]['value'] / best_value:.2f} times the best."
+            )
+    return lines
 
 
 def _relative(path: Path) -> str:
@@ -363,7 +428,10 @@ def build_sections(frame: pd.DataFrame, sweep_dir: Path, out_dir: Path) -> list[
             "Runs with `estimator.prediction = oracle` use the true parameters in the estimator: "
             "**simulation only**, labelled `oracle = True` in the tables."
         )
-    sections = [overview]
+    sections = [
+        Section("Main finding", _conclusion(pairs, condition, out_dir / "tuned.json")),
+        overview,
+    ]
     benefit = Section("Synchronization benefit (A-S vs plain adaptive)")
     benefit.text.append(
         "Each A-S run is paired with the plain-adaptive run that differs from it only in the "
