@@ -73,6 +73,7 @@ def run_metrics(result) -> dict[str, float | str | bool]:
         "oracle": bool(result.oracle),
         "control_rate_Hz": float(result.control_rate),
         "samples": int(result.time.size),
+        "plant": result.metadata.get("plant", "model"),
         "simulated_time_s": float(result.time[-1]) if result.time.size else 0.0,
     }
     if result.time.size == 0:
@@ -95,6 +96,8 @@ def run_metrics(result) -> dict[str, float | str | bool]:
         rms(np.linalg.norm(result.synchronization_error, axis=1)) * 1e3
     )
     metrics["tracking_err_rms_mm"] = float(rms(np.linalg.norm(result.tracking_error, axis=1)) * 1e3)
+    if "constraint_residual_max_m" in result.metadata:
+        metrics["constraint_residual_max_m"] = result.metadata["constraint_residual_max_m"]
     final_error = relative_error(result.theta_hat[-1], result.theta_true)
     for name, value in zip(PARAMETER_NAMES, final_error, strict=True):
         metrics[f"theta_{name}_final_rel_err"] = float(value)

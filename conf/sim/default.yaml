@@ -8,6 +8,7 @@ settle_time: 0.01       # s simulated after the trajectory's end
 duration: null          # s; overrides trajectory end + settle_time
 torque_limit: null      # N*m motor saturation; null for none
 divergence_speed: 100.0 # m/s: faster is a "diverged" run
+plant: model           # model (ours) | mujoco (same mechanism in MuJoCo, RK4, one step per period)
 sensor:
   position_noise: 0.0   # m
   velocity_noise: 0.0   # m/s

@@ -36,7 +36,7 @@ from prr_experiments.control import layout as lay
 from prr_experiments.control.core import controller_step
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.dynamics import new_state_buffers, plant_derivative_into
-from prr_experiments.sim import simulate
+from prr_experiments.sim import SimSettings, simulate
 from prr_experiments.sim.simulate import reference_samples, sample_times
 
 TARGETS = {
@@ -149,11 +149,25 @@ def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
     reference = _best(
         lambda: numpy_closed_loop(robot, controller.params, theta, references, 10), repeat=2
     )
-    return {
+    out = {
         "paper_run_ms": steady * 1e3,
         "paper_run_numpy_ms": reference * 1e3,
         "paper_run_simulated_ms": 30.0,
+        "control_periods": references.shape[0],
+        "period_model_us": steady / references.shape[0] * 1e6,
     }
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        return out
+    mujoco_settings = SimSettings(plant="mujoco")
+    simulate(robot, controller_factory(), trajectory, mujoco_settings)
+    mujoco_run = _best(
+        lambda: simulate(robot, controller_factory(), trajectory, mujoco_settings), repeat=5
+    )
+    out["paper_run_mujoco_ms"] = mujoco_run * 1e3
+    out["period_mujoco_us"] = mujoco_run / references.shape[0] * 1e6
+    return out
 
 
 FIRST_RUN = (
@@ -238,6 +252,15 @@ def report(numbers: dict) -> str:
     python_call = numbers["plant_derivative_python_call_us"]
     lines.append(f"{'  one plant call from Python (us)':34s}{python_call:12.3f}")
     lines.append(f"{'  paper run / real time':34s}{numbers['paper_run_ms'] / 30.0:12.3f}")
+    lines.append(
+        f"{'  per control period, our plant (us)':34s}{numbers['period_model_us']:12.1f}"
+        "   (controller + 10 RK4 substeps)"
+    )
+    if "period_mujoco_us" in numbers:
+        lines.append(
+            f"{'  per control period, MuJoCo (us)':34s}{numbers['period_mujoco_us']:12.1f}"
+            "   (controller + one MuJoCo RK4 step, Python loop)"
+        )
     for label in ("compile", "cached"):
         key = f"first_run_{label}_s"
         if key in numbers:

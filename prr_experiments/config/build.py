@@ -154,6 +154,7 @@ def build_sim(cfg: DictConfig) -> SimSettings:
             duration=cfg.duration,
             torque_limit=cfg.torque_limit,
             divergence_speed=cfg.divergence_speed,
+            plant=cfg.plant,
             sensor=SensorSettings(
                 sensor.position_noise,
                 sensor.velocity_noise,

@@ -137,6 +137,7 @@ class SimConfig:
     duration: float | None = None  # s; overrides trajectory end + settle_time
     torque_limit: float | None = None  # N*m
     divergence_speed: float = 100.0  # m/s
+    plant: str = "model"  # model (ours) | mujoco (the same mechanism in MuJoCo; optional extra)
     sensor: SensorConfig = field(default_factory=SensorConfig)
 
 

@@ -57,11 +57,35 @@ def paper_numbers() -> tuple[dict, object]:
         }
     literal = _run(["trajectory=paper_eq25_literal"])
     numbers["literal"]["as"] = {k: literal.metrics[k] for k in KEYS}
+    # The same A-S run with MuJoCo as the plant: an independent model of the mechanism.
+    mujoco_run = _run(["sim.plant=mujoco"])
+    scale = np.array([1e3, 1e3, 180.0 / np.pi])
+    difference = np.max(np.abs(mujoco_run.result.pose - default.pose), axis=0) * scale
+    error = np.max(np.abs(default.pose_error), axis=0) * scale
+    numbers["mujoco"] = {
+        "pose_difference_max": difference.tolist(),
+        "pose_error_max": error.tolist(),
+        "constraint_residual_max_m": mujoco_run.metrics["constraint_residual_max_m"],
+    }
     return numbers, default
 
 
 def _row(label, values, keys=KEYS):
     return f"| {label} | " + " | ".join(f"{values[k]:.3f}" for k in keys) + " |"
+
+
+def _mujoco_line(mujoco: dict) -> str:
+    difference, error = mujoco["pose_difference_max"], mujoco["pose_error_max"]
+    orders = min(np.log10(e / d) for d, e in zip(difference, error, strict=True))
+    return (
+        "The same A-S run with MuJoCo as the plant (`sim.plant=mujoco`: the mechanism rebuilt as a "
+        "MuJoCo body tree with its loops closed by equality constraints, RK4, one step per "
+        "control period) differs from ours by at most "
+        f"{difference[0]:.2e} mm in x, {difference[1]:.2e} mm in y and {difference[2]:.2e} deg in "
+        f"phi: at least {orders:.1f} orders of magnitude below the controller's pose errors "
+        f"({error[0]:.3f} mm, {error[1]:.3f} mm, {error[2]:.3f} deg). The largest loop-closure "
+        f"residual in MuJoCo was {mujoco['constraint_residual_max_m']:.1e} m."
+    )
 
 
 def render(numbers: dict) -> str:
@@ -147,6 +171,10 @@ def render(numbers: dict) -> str:
             else "The PD baseline (stiffer feedback and model feedforward) does not beat A-S on "
             "every axis."
         ),
+        "",
+        "## An independent plant",
+        "",
+        _mujoco_line(numbers["mujoco"]),
         "",
         "## Figures 2-4",
         "",

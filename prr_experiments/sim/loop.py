@@ -87,19 +87,14 @@ def plant_status(geom, link_length, limits, strokes, plant_state):
 
 
 @jit
-def measure_into(geom, link_length, sensor, plant_state, noise_row, previous_q, first, dt, out):
-    """Sensor model: ``out[:3]`` measured ``q``, ``out[3:6]`` measured ``q_dot``, ``out[6:]``
-    the true ``q``.
+def sensor_into(sensor, q_true, q_dot_true, noise_row, previous_q, first, dt, out):
+    """Sensor model: ``out[:3]`` measured ``q``, ``out[3:6]`` measured ``q_dot``.
 
     ``sensor = (resolution, difference)``: positions quantized to ``resolution`` metres (0 for
     none) after adding ``noise_row[:3]``; velocity by backward difference of the measured
-    positions if ``difference`` is 1 (zero at the first sample), else the true ``J_P X_dot``
-    plus ``noise_row[3:]``.
+    positions if ``difference`` is 1 (zero at the first sample), else ``q_dot_true`` plus
+    ``noise_row[3:]``.
     """
-    q_true = out[6:9]
-    inverse_kinematics_into(geom, link_length, plant_state[:3], q_true)
-    jac = np.empty((3, 3))
-    jacobian_into(geom, link_length, plant_state[:3], q_true, jac)
     resolution = sensor[0]
     for leg in range(3):
         value = q_true[leg] + noise_row[leg]
@@ -109,12 +104,19 @@ def measure_into(geom, link_length, sensor, plant_state, noise_row, previous_q, 
         if sensor[1] != 0.0:
             out[3 + leg] = 0.0 if first else (value - previous_q[leg]) / dt
         else:
-            rate = (
-                jac[leg, 0] * plant_state[3]
-                + jac[leg, 1] * plant_state[4]
-                + jac[leg, 2] * plant_state[5]
-            )
-            out[3 + leg] = rate + noise_row[3 + leg]
+            out[3 + leg] = q_dot_true[leg] + noise_row[3 + leg]
+
+
+@jit
+def measure_into(geom, link_length, sensor, plant_state, noise_row, previous_q, first, dt, out):
+    """Measure the platform-coordinate plant: ``out[6:9]`` the true ``q`` from the inverse
+    kinematics, ``out[:6]`` the measurements (:func:`sensor_into`)."""
+    q_true = out[6:9]
+    inverse_kinematics_into(geom, link_length, plant_state[:3], q_true)
+    jac = np.empty((3, 3))
+    jacobian_into(geom, link_length, plant_state[:3], q_true, jac)
+    q_dot_true = jac @ plant_state[3:6]
+    sensor_into(sensor, q_true, q_dot_true, noise_row, previous_q, first, dt, out)
 
 
 @jit

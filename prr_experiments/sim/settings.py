@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 INTEGRATORS = ("rk4", "scipy")
+PLANTS = ("model", "mujoco")
 VELOCITY_SOURCES = ("exact", "difference")
 
 
@@ -90,6 +91,9 @@ class SimSettings:
     integrator : {"rk4", "scipy"}
         ``rk4``: the compiled fixed-step loop; ``scipy``: an adaptive ``solve_ivp`` (DOP853)
         across each period, as a reference (slow).
+    plant : {"model", "mujoco"}
+        ``model``: our reduced model; ``mujoco``: the same mechanism built in MuJoCo, one RK4
+        step per control period (``substeps`` and ``integrator`` do not apply).
     settle_time : float
         Simulated time after the trajectory's end (s).
     duration : float, optional
@@ -107,6 +111,7 @@ class SimSettings:
     rtol: float = 1e-10
     atol: float = 1e-12
     divergence_speed: float = 100.0
+    plant: str = "model"
     sensor: SensorSettings = SensorSettings()
 
     def __post_init__(self) -> None:
@@ -125,6 +130,8 @@ class SimSettings:
         if self.torque_limit is not None:
             _check("sim.torque_limit", self.torque_limit, 0.0, 1e4)
         _check("sim.divergence_speed", self.divergence_speed, 0.0, 1e6)
+        if self.plant not in PLANTS:
+            raise ValueError(f"sim.plant = {self.plant!r} is not allowed; allowed: {list(PLANTS)}")
 
     @property
     def control_period(self) -> float:

@@ -172,7 +172,20 @@ def simulate(
         controller.state,
         references,
     )
-    if settings.integrator == "rk4":
+    metadata = {"integrator": settings.integrator, "substeps": settings.substeps, "plant": "model"}
+    if settings.plant == "mujoco":
+        from prr_experiments.mujoco.plant import run_mujoco_loop
+
+        status, done, detail, leg, residuals = run_mujoco_loop(
+            robot, *common[2:], sensor, noise, *control, logs
+        )
+        metadata = {
+            "integrator": "mujoco_rk4",
+            "substeps": 1,
+            "plant": "mujoco",
+            "constraint_residual_max_m": float(np.max(residuals)) if residuals.size else 0.0,
+        }
+    elif settings.integrator == "rk4":
         status, done, detail, leg = loop.run_closed_loop(
             *common, settings.substeps, sensor, noise, *control, *logs
         )
@@ -191,10 +204,13 @@ def simulate(
         controller,
         theta_loaded,
         settings,
+        metadata,
     )
 
 
-def _assemble(times, references, logs, status, done, detail, leg, controller, theta, settings):
+def _assemble(
+    times, references, logs, status, done, detail, leg, controller, theta, settings, metadata
+):
     log_plant, log_sensor, log_output, log_theta, log_gain = (array[:done] for array in logs)
     name = STATUS_NAMES[status]
     if status == loop.RUN_COMPLETED:
@@ -242,5 +258,5 @@ def _assemble(times, references, logs, status, done, detail, leg, controller, th
         theta_true=theta,
         theta_nominal=controller.model.theta,
         control_rate=settings.control_rate,
-        metadata={"integrator": settings.integrator, "substeps": settings.substeps},
+        metadata=metadata,
     )

@@ -90,3 +90,12 @@ def test_multirun_keeps_going_past_a_bad_job(cli):
         for path in (cli.cwd / "sweep").glob("*/metrics.json")
     )
     assert statuses == ["completed", "invalid_config"]
+
+
+def test_mujoco_plant_from_the_cli(cli):
+    pytest.importorskip("mujoco")
+    process = cli("sim.plant=mujoco", "output.figures=false")
+    assert process.returncode == 0, process.stderr
+    metrics = json.loads((_only_run_dir(cli.cwd / "outputs") / "metrics.json").read_text())
+    assert metrics["status"] == "completed" and metrics["plant"] == "mujoco"
+    assert 0 <= metrics["constraint_residual_max_m"] < 1e-6
