@@ -11,14 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from prr_experiments.control.core import controller_step
 from prr_experiments.control.layout import (
-    CONTROL_FK_FAILED,
-    CONTROL_OK,
     O_TORQUE,
     P_DT,
-    S_GAIN,
-    S_THETA,
 )
 from prr_experiments.mujoco.mjcf import build_mjcf, joint_state
 from prr_experiments.robot import PRRRobot
@@ -110,7 +105,7 @@ def run_mujoco_loop(
 ):
     """Same contract as :func:`prr_experiments.sim.loop.run_closed_loop`; returns
     ``(status, samples_done, detail, leg, residuals)``."""
-    log_plant, log_sensor, log_output, log_theta, log_gain = logs
+    log_output = logs[2]
     period = params[P_DT]
     n = references.shape[0]
     plant = MujocoPlant(
@@ -122,33 +117,27 @@ def run_mujoco_loop(
     geom, length = robot.packed_geometry, robot.link_length
     for k in range(n):
         plant_state = np.ascontiguousarray(plant.platform_state())
-        status, detail, leg = loop.plant_status(geom, length, limits, strokes, plant_state)
-        if status != loop.RUN_COMPLETED:
-            return status, k, detail, leg, residuals[:k]
-        log_plant[k] = plant_state
-        q_true, q_dot_true = plant.sliders()
-        previous = log_sensor[k - 1, :3] if k > 0 else log_sensor[0, :3]
-        loop.sensor_into(
-            sensor, q_true, q_dot_true, noise[k], previous, k == 0, period, log_sensor[k]
-        )
-        log_sensor[k, 6:9] = q_true
-        control = controller_step(
+        # The controller measures MuJoCo's own slider joints, not our kinematics.
+        joint_state = np.concatenate(plant.sliders())
+        status, detail, leg = loop.control_sample(
+            k,
+            geom,
+            length,
+            limits,
+            strokes,
+            plant_state,
+            joint_state,
+            sensor,
+            noise,
             control_geom,
             control_length,
             params,
             state,
-            references[k],
-            np.ascontiguousarray(log_sensor[k, :3]),
-            np.ascontiguousarray(log_sensor[k, 3:6]),
-            log_output[k],
+            references,
+            *logs,
         )
-        if control != CONTROL_OK:
-            status = (
-                loop.RUN_FK_FAILED if control == CONTROL_FK_FAILED else loop.RUN_CONTROLLER_FAILED
-            )
-            return status, k, control, -1, residuals[:k]
-        log_theta[k] = state[S_THETA : S_THETA + 6]
-        log_gain[k] = state[S_GAIN : S_GAIN + 36 : 7]
+        if status != loop.RUN_COMPLETED:
+            return status, k, detail, leg, residuals[:k]
         if k == n - 1:
             break
         if k == step_index and step_index > 0:

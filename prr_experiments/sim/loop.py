@@ -108,15 +108,13 @@ def sensor_into(sensor, q_true, q_dot_true, noise_row, previous_q, first, dt, ou
 
 
 @jit
-def measure_into(geom, link_length, sensor, plant_state, noise_row, previous_q, first, dt, out):
-    """Measure the platform-coordinate plant: ``out[6:9]`` the true ``q`` from the inverse
-    kinematics, ``out[:6]`` the measurements (:func:`sensor_into`)."""
-    q_true = out[6:9]
+def joint_state_into(geom, link_length, plant_state, out):
+    """The true slider state of a platform-coordinate plant: ``out = (q, q_dot)`` (6,)."""
+    q_true = out[:3]
     inverse_kinematics_into(geom, link_length, plant_state[:3], q_true)
     jac = np.empty((3, 3))
     jacobian_into(geom, link_length, plant_state[:3], q_true, jac)
-    q_dot_true = jac @ plant_state[3:6]
-    sensor_into(sensor, q_true, q_dot_true, noise_row, previous_q, first, dt, out)
+    out[3:6] = jac @ plant_state[3:6]
 
 
 @jit
@@ -127,6 +125,7 @@ def control_sample(
     limits,
     strokes,
     plant_state,
+    joint_state,
     sensor,
     noise,
     control_geom,
@@ -140,9 +139,12 @@ def control_sample(
     log_theta,
     log_gain,
 ):
-    """Everything that happens at sample ``k`` (check, measure, control, log).
+    """Everything that happens at sample ``k``: check the plant, measure, control, log.
 
-    Returns ``(status, detail, leg)``; the logs' row ``k`` is complete only on success.
+    ``plant_state`` is the platform state (for the health checks and the log) and
+    ``joint_state`` the plant's true ``(q, q_dot)``, which the sensor model measures (from our
+    inverse kinematics, or from another plant's own joints). Returns ``(status, detail, leg)``;
+    the logs' row ``k`` is complete only on success.
     """
     status, detail, leg = plant_status(plant_geom, plant_length, limits, strokes, plant_state)
     if status != RUN_COMPLETED:
@@ -150,9 +152,10 @@ def control_sample(
     dt = params[P_DT]
     log_plant[k, :] = plant_state
     previous = log_sensor[k - 1, :3] if k > 0 else log_sensor[0, :3]
-    measure_into(
-        plant_geom, plant_length, sensor, plant_state, noise[k], previous, k == 0, dt, log_sensor[k]
+    sensor_into(
+        sensor, joint_state[:3], joint_state[3:6], noise[k], previous, k == 0, dt, log_sensor[k]
     )
+    log_sensor[k, 6:9] = joint_state[:3]
     control = controller_step(
         control_geom,
         control_length,
@@ -246,8 +249,10 @@ def run_closed_loop(
     n = references.shape[0]
     period = params[P_DT]
     plant_state = initial_state.copy()
+    joint_state = np.empty(6)
     buffers = new_state_buffers()
     for k in range(n):
+        joint_state_into(plant_geom, plant_length, plant_state, joint_state)
         status, detail, leg = control_sample(
             k,
             plant_geom,
@@ -255,6 +260,7 @@ def run_closed_loop(
             limits,
             strokes,
             plant_state,
+            joint_state,
             sensor,
             noise,
             control_geom,

@@ -17,6 +17,7 @@ from prr_experiments.sim.loop import (
     RUN_COMPLETED,
     RUN_LEFT_WORKSPACE,
     control_sample,
+    joint_state_into,
 )
 
 
@@ -53,7 +54,9 @@ def run_reference_loop(
     buffers = new_state_buffers()
     scratch = np.empty((4, 3, 3))
     derivative = np.empty(6)
+    joint_state = np.empty(6)
     for k in range(n):
+        joint_state_into(plant_geom, plant_length, plant_state, joint_state)
         status, detail, leg = control_sample(
             k,
             plant_geom,
@@ -61,6 +64,7 @@ def run_reference_loop(
             limits,
             strokes,
             plant_state,
+            joint_state,
             sensor,
             noise,
             control_geom,
