@@ -1,10 +1,40 @@
-"""The one numba decorator the numeric core uses.
+"""The one numba decorator the numeric core uses, and where its compiled code is cached.
 
 ``error_model="numpy"``: a division by zero gives inf/nan (caught by the callers' status
 checks) instead of raising inside compiled code; ``cache=True``: compiled once per machine.
+
+Numba keys each cached function on its own file only, so a function that calls a jitted
+function from another file keeps a stale copy of it when only that other file changes. The
+cache therefore lives in a directory named after a hash of the whole package's source
+(``~/.cache/prr-experiments/numba-<hash>``, or ``$XDG_CACHE_HOME``): any change to any module
+compiles afresh. A ``NUMBA_CACHE_DIR`` set by the user wins.
 """
 
-from numba import njit
+import hashlib
+import os
+from pathlib import Path
+
+
+def _source_hash() -> str:
+    digest = hashlib.sha256()
+    for path in sorted(Path(__file__).parent.rglob("*.py")):
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _cache_dir() -> str:
+    base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+    return str(base / "prr-experiments" / f"numba-{_source_hash()}")
+
+
+if "NUMBA_CACHE_DIR" not in os.environ:
+    os.environ["NUMBA_CACHE_DIR"] = _cache_dir()
+
+import numba  # noqa: E402
+from numba import njit  # noqa: E402
+
+# If numba was imported before this module, its config read the environment already.
+numba.config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
 
 
 def jit(function):

@@ -7,3 +7,4 @@ K_e: 50.4
 Gamma: 1.03
 Lambda: 0.04
 K_C: 1.0
+variant: printed   # printed: eqs. 10-12 as printed | lyapunov: Lyapunov argument holds exactly

@@ -9,6 +9,7 @@ duration: null          # s; overrides trajectory end + settle_time
 torque_limit: null      # N*m motor saturation; null for none
 divergence_speed: 100.0 # m/s: faster is a "diverged" run
 plant: model           # model (ours) | mujoco (same mechanism in MuJoCo, RK4, one step per period)
+initial_offset: [0.0, 0.0, 0.0]  # plant starts at rest at reference + offset (m, m, rad)
 sensor:
   position_noise: 0.0   # m
   velocity_noise: 0.0   # m/s

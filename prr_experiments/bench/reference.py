@@ -128,6 +128,8 @@ class NumpyController:
     """
 
     def __init__(self, robot: PRRRobot, params: np.ndarray, home_pose):
+        if params[lay.P_VARIANT] != lay.VARIANT_PRINTED:
+            raise NotImplementedError("the numpy reference implements the printed A-S variant only")
         self.model = NumpyModel(robot)
         self.params = params
         p = lambda block: params[lay.PARAM_BLOCKS[block]]  # noqa: E731

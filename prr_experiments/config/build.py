@@ -155,6 +155,7 @@ def build_sim(cfg: DictConfig) -> SimSettings:
             torque_limit=cfg.torque_limit,
             divergence_speed=cfg.divergence_speed,
             plant=cfg.plant,
+            initial_offset=tuple(cfg.initial_offset),
             sensor=SensorSettings(
                 sensor.position_noise,
                 sensor.velocity_noise,
@@ -217,6 +218,7 @@ def build_controller(
         "velocity_gain": "controller.K_d",
         "control_rate": "sim.control_rate",
         "torque_limit": "sim.torque_limit",
+        "variant": "controller.variant",
     }
     try:
         if name == "pd":
@@ -242,6 +244,7 @@ def build_controller(
         )
         if name == "adaptive":
             return adaptive_controller(model, **common)
+        common["variant"] = controller.variant
         if controller.Gamma <= 0.0 or not math.isfinite(controller.Gamma):
             raise ConfigError(
                 f"controller.Gamma = {controller.Gamma!r} is not allowed for controller 'as': "

@@ -94,6 +94,7 @@ class ControllerConfig:
     Gamma: float = 1.03  # paper
     Lambda: float = 0.04  # paper
     K_C: float = 1.0  # not in the paper: identity
+    variant: str = "printed"  # printed (eqs. 10-12 as printed) | lyapunov (docs/controllers.md)
     K_p: float = 2.0e5  # pd (N/m)
     K_d: float = 2.0e3  # pd (N s/m)
     feedforward: bool = True  # pd: add the nominal inverse dynamics of the reference
@@ -138,6 +139,7 @@ class SimConfig:
     torque_limit: float | None = None  # N*m
     divergence_speed: float = 100.0  # m/s
     plant: str = "model"  # model (ours) | mujoco (the same mechanism in MuJoCo; optional extra)
+    initial_offset: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, m, rad
     sensor: SensorConfig = field(default_factory=SensorConfig)
 
 

@@ -27,6 +27,8 @@ ESTIMATOR_MODES = {
     "oracle": lay.ESTIMATOR_ORACLE,
 }
 
+VARIANTS = {"printed": lay.VARIANT_PRINTED, "lyapunov": lay.VARIANT_LYAPUNOV}
+
 CONTROL_STATUS_TEXT = {
     lay.CONTROL_OK: "ok",
     lay.CONTROL_FK_FAILED: "the controller's forward kinematics did not converge",
@@ -268,6 +270,7 @@ def as_controller(
     true_theta: np.ndarray | None = None,
     torque_limit=None,
     kind: str = "as",
+    variant: str = "printed",
 ) -> Controller:
     """Adaptive synchronization control, paper eqs. 8-18, with the SPEC 5.2 resolutions.
 
@@ -283,10 +286,17 @@ def as_controller(
         (needed unless ``estimator.initial_gain`` is given or the mode is ``none``).
     true_theta : ndarray, shape (6,), optional
         The plant's true parameters, required by (and only used by) the ``oracle`` mode.
+    variant : {"printed", "lyapunov"}
+        ``printed``: eqs. 10-12 as printed (SPEC 5.2); ``lyapunov``: ``e* = e + Gamma int(eps)``
+        with a reference velocity for which the Lyapunov argument holds exactly
+        (``docs/controllers.md``).
     """
+    if variant not in VARIANTS:
+        raise ValueError(f"variant = {variant!r} is not allowed; allowed: {list(VARIANTS)}")
     estimator = EstimatorSettings() if estimator is None else estimator
     params = _base_params(model, control_rate, torque_limit)
     params[lay.P_KIND] = lay.KIND_SYNC_ADAPTIVE
+    params[lay.P_VARIANT] = VARIANTS[variant]
     params[lay.PARAM_BLOCKS["gain_a"]] = _diagonal("K_r", sliding_gain)
     params[lay.PARAM_BLOCKS["gain_b"]] = _diagonal("K_e", coupled_gain)
     params[lay.PARAM_BLOCKS["gamma"]] = _diagonal("Gamma", sync_weight, positive=False)

@@ -52,6 +52,7 @@ from prr_experiments.control.layout import (
     P_THETA_NOMINAL,
     P_THETA_TRUE,
     P_TORQUE_LIMIT,
+    P_VARIANT,
     S_APPLIED_FORCE,
     S_F_FORCE,
     S_F_FRICTION,
@@ -64,7 +65,9 @@ from prr_experiments.control.layout import (
     S_PREV_MOMENTUM,
     S_PREV_TRANSPOSE,
     S_STEPS,
+    S_SYNC_INTEGRAL,
     S_THETA,
+    VARIANT_LYAPUNOV,
 )
 from prr_experiments.robot.dynamics import (
     N_PARAMETERS,
@@ -319,14 +322,36 @@ def controller_step(geom, link_length, params, state, reference, q, q_dot, out):
     else:
         gamma = params[P_GAMMA : P_GAMMA + 3]
         lam = params[P_LAMBDA : P_LAMBDA + 3]
-        coupled = tracking + gamma * synchronization  # e* (eq. 10)
-        ref_rate = q_d_dot - gamma * tracking_rate - lam * coupled  # u (eq. 11)
-        sliding = q_dot - ref_rate  # r (eq. 12, first line)
-        # u_dot with q_ddot replaced by q_d_ddot: e_ddot = 0 and
-        # eps_dot = K_C (q_d_ddot - J_P_dot X_d_dot - J_P X_d_ddot)  (SPEC 5.2).
-        sync_rate = sync_gain * (q_d_ddot - jac_rate @ rate_d - jac @ accel_d)
-        coupled_rate = tracking_rate + gamma * sync_rate
-        ref_accel = q_d_ddot - lam * coupled_rate
+        if int(params[P_VARIANT]) == VARIANT_LYAPUNOV:
+            # e* = e + Gamma sigma with sigma the integral of eps; the reference velocity
+            # u = (I + K_B)^-1 (q_d_dot + K_B J_P X_d_dot - Lambda e*), K_B = Gamma K_C, needs
+            # only q, so r = q_dot - u satisfies (I + K_B) r = e*_dot + Lambda e* exactly and
+            # u_dot needs no acceleration (docs/controllers.md).
+            sigma = state[S_SYNC_INTEGRAL : S_SYNC_INTEGRAL + 3]
+            if state[S_STEPS] == 0.0:
+                # sigma integrates eps = K_C (e_dot + ...): start it at K_C e so that an initial
+                # error is not frozen into e* (with a resting reference sigma = K_C e exactly).
+                for leg in range(3):
+                    sigma[leg] = sync_gain[leg] * tracking[leg]
+            coupled = tracking + gamma * sigma
+            coupling = gamma * sync_gain
+            ref_rate = (q_d_dot + coupling * (jac @ rate_d) - lam * coupled) / (1.0 + coupling)
+            sliding = q_dot - ref_rate
+            coupled_rate = tracking_rate + gamma * synchronization
+            ref_accel = (
+                q_d_ddot + coupling * (jac_rate @ rate_d + jac @ accel_d) - lam * coupled_rate
+            ) / (1.0 + coupling)
+            for leg in range(3):
+                sigma[leg] += params[P_DT] * synchronization[leg]
+        else:
+            coupled = tracking + gamma * synchronization  # e* (eq. 10)
+            ref_rate = q_d_dot - gamma * tracking_rate - lam * coupled  # u (eq. 11)
+            sliding = q_dot - ref_rate  # r (eq. 12, first line)
+            # u_dot with q_ddot replaced by q_d_ddot: e_ddot = 0 and
+            # eps_dot = K_C (q_d_ddot - J_P_dot X_d_dot - J_P X_d_ddot)  (SPEC 5.2).
+            sync_rate = sync_gain * (q_d_ddot - jac_rate @ rate_d - jac @ accel_d)
+            coupled_rate = tracking_rate + gamma * sync_rate
+            ref_accel = q_d_ddot - lam * coupled_rate
         regressor_into(measured, ref_rate, ref_accel, regressor)
         theta_hat = state[S_THETA : S_THETA + N_PARAMETERS]
         force[:] = (

@@ -28,8 +28,9 @@ ESTIMATOR_GRADIENT = 1  # tracking term only, no prediction error
 ESTIMATOR_COMPOSITE = 2  # prediction error from filtered signals
 ESTIMATOR_ORACLE = 3  # prediction error from the true parameters: simulation only
 
-# Acceleration used in u_dot (SPEC 5.2).
-ACCEL_DESIRED = 0
+# A-S variants (SPEC 5.2): eqs. 10-12 as printed, or the variant whose Lyapunov argument holds.
+VARIANT_PRINTED = 0
+VARIANT_LYAPUNOV = 1
 
 PARAM_BLOCKS, PARAM_SIZE = _blocks(
     ("kind", 1),
@@ -51,6 +52,7 @@ PARAM_BLOCKS, PARAM_SIZE = _blocks(
     ("p_initial", 6),  # diagonal of P(0)
     ("theta_true", 6),  # oracle only (nan otherwise)
     ("fk_tolerance", 1),
+    ("variant", 1),  # A-S: VARIANT_PRINTED or VARIANT_LYAPUNOV
 )
 
 STATE_BLOCKS, STATE_SIZE = _blocks(
@@ -67,6 +69,7 @@ STATE_BLOCKS, STATE_SIZE = _blocks(
     ("filtered_force", 3),  # F[F_a]
     ("applied_force", 3),  # F_a held since the last sample (N)
     ("steps", 1),
+    ("sync_integral", 3),  # variant lyapunov: sigma, the integral of eps
 )
 
 #: Per-step outputs written by the controller step (one row of the run log).
@@ -104,6 +107,7 @@ P_THETA_NOMINAL, P_ESTIMATE_MASK, P_ESTIMATOR = (
 )
 P_FILTER_RATE, P_FORGETTING, P_GAIN_BOUND = _P["filter_rate"], _P["forgetting"], _P["gain_bound"]
 P_P_INITIAL, P_THETA_TRUE, P_FK_TOLERANCE = _P["p_initial"], _P["theta_true"], _P["fk_tolerance"]
+P_VARIANT = _P["variant"]
 
 S_POSE, S_THETA, S_GAIN, S_NORM_VECTOR = (
     _S["pose_estimate"],
@@ -122,6 +126,7 @@ S_PREV_MOMENTUM, S_PREV_TRANSPOSE, S_PREV_FRICTION = (
     _S["previous_friction"],
 )
 S_F_FORCE, S_APPLIED_FORCE, S_STEPS = _S["filtered_force"], _S["applied_force"], _S["steps"]
+S_SYNC_INTEGRAL = _S["sync_integral"]
 
 O_TORQUE, O_FORCE, O_Q_DESIRED, O_Q_DOT_DESIRED = (
     _O["torque"],

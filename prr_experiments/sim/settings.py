@@ -91,6 +91,9 @@ class SimSettings:
     integrator : {"rk4", "scipy"}
         ``rk4``: the compiled fixed-step loop; ``scipy``: an adaptive ``solve_ivp`` (DOP853)
         across each period, as a reference (slow).
+    initial_offset : tuple of 3 floats
+        The plant starts at rest at the reference's first pose plus this offset (m, m, rad),
+        for initial-error transients; the controller's FK still starts at the reference.
     plant : {"model", "mujoco"}
         ``model``: our reduced model; ``mujoco``: the same mechanism built in MuJoCo, one RK4
         step per control period (``substeps`` and ``integrator`` do not apply).
@@ -112,6 +115,7 @@ class SimSettings:
     atol: float = 1e-12
     divergence_speed: float = 100.0
     plant: str = "model"
+    initial_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     sensor: SensorSettings = SensorSettings()
 
     def __post_init__(self) -> None:
@@ -130,6 +134,13 @@ class SimSettings:
         if self.torque_limit is not None:
             _check("sim.torque_limit", self.torque_limit, 0.0, 1e4)
         _check("sim.divergence_speed", self.divergence_speed, 0.0, 1e6)
+        if len(self.initial_offset) != 3 or not all(
+            math.isfinite(v) and abs(v) <= 0.05 for v in self.initial_offset
+        ):
+            raise ValueError(
+                f"sim.initial_offset = {list(self.initial_offset)} is not allowed: three finite "
+                "values within +-0.05 (m, m, rad)"
+            )
         if self.plant not in PLANTS:
             raise ValueError(f"sim.plant = {self.plant!r} is not allowed; allowed: {list(PLANTS)}")
 

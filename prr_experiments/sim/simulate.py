@@ -8,6 +8,7 @@ import numpy as np
 
 from prr_experiments.control import Controller
 from prr_experiments.control import layout as lay
+from prr_experiments.control.controllers import CONTROL_STATUS_TEXT
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.model import _format_pose
 from prr_experiments.sim import loop
@@ -145,6 +146,15 @@ def simulate(
         ]
     )
     initial_state = np.concatenate([references[0, :3], references[0, 3:6]])
+    if any(settings.initial_offset):
+        initial_state[:3] += settings.initial_offset
+        initial_state[3:] = 0.0  # at rest, off the reference
+        try:
+            robot.check_pose(initial_state[:3])
+        except ValueError as error:
+            raise ValueError(
+                f"sim.initial_offset = {list(settings.initial_offset)}: {error}"
+            ) from error
     controller.reset(references[0, :3])
     n = times.size
     logs = (
@@ -218,8 +228,6 @@ def _assemble(
     else:
         when = times[min(done, times.size - 1)]
         if status in (loop.RUN_FK_FAILED, loop.RUN_CONTROLLER_FAILED):
-            from prr_experiments.control.controllers import CONTROL_STATUS_TEXT
-
             what = CONTROL_STATUS_TEXT[detail]
         else:
             what = DETAIL_TEXT[detail].format(leg=leg + 1)

@@ -16,6 +16,7 @@ CASES = [
     (["controller.Lambda=0"], 2, ["controller.Lambda = 0.0", "> 0"]),
     (["controller=pd", "controller.K_d=0"], 2, ["controller.K_d = 0.0", "> 0"]),
     (["controller.Gamma=-1"], 2, ["controller.Gamma = -1.0", "> 0"]),
+    (["controller.variant=exact"], 2, ["controller.variant = 'exact'", "lyapunov"]),
     (
         ["estimator.initial_gain=[1,1,1,1,1,-1]"],
         2,

@@ -184,3 +184,51 @@ def test_regressor_column_rms_matches_the_friendly_api(robot):
         squares += np.sum(robot.regressor(q, q_dot, q_dot, q_ddot, guess=pose) ** 2, axis=0)
     expected = np.sqrt(squares / (3 * len(references)))
     np.testing.assert_allclose(regressor_column_rms(robot, references), expected, rtol=1e-12)
+
+
+def _lyapunov_values(robot, result, coupled_gain, coupling):
+    """V = r^T H r / 2 + e*^T K e* / 2 with K = K_e (I + K_B)^-1 (exact parameters)."""
+    values = []
+    for q, pose, sliding, coupled in zip(
+        result.q, result.pose, result.sliding_variable, result.coupled_error, strict=True
+    ):
+        inertia = robot.joint_inertia(q, guess=pose)
+        values.append(
+            0.5 * sliding @ inertia @ sliding
+            + 0.5 * coupled_gain / (1 + coupling) * coupled @ coupled
+        )
+    return np.array(values)
+
+
+@pytest.mark.parametrize(
+    "gains",
+    [{}, {"sliding_gain": 2000.0, "coupled_gain": 2e5, "error_gain": 5.0}],
+    ids=["paper gains", "stiff gains"],
+)
+def test_lyapunov_variant_never_increases_its_lyapunov_function(robot, gains):
+    """Eq. 20 with the variant's r and K_e (I + K_B)^-1: non-increasing along a 0.5 s run from an
+    initial error, sampled at 10 kHz (exact parameters, no adaptation)."""
+    hold = tr.PointToPoint(start=tr.PAPER_START, end=tr.PAPER_START, move_time=0.01)
+    controller = as_controller(
+        robot, estimator=EstimatorSettings(mode="none"), variant="lyapunov", **gains
+    )
+    settings = SimSettings(initial_offset=(0.001, -0.0005, 0.01), duration=0.5)
+    result = simulate(robot, controller, hold, settings)
+    assert result.ok
+    values = _lyapunov_values(robot, result, gains.get("coupled_gain", 50.4), 1.03 * 1.0)
+    assert np.all(np.diff(values) <= 1e-12 * values[0])
+    assert values[-1] < 0.9 * values[0]
+    if gains:
+        # With e* -> 0 and a resting reference, sigma = K_C e, so the error itself vanishes.
+        assert np.max(np.abs(result.pose_error[-1])) < 1e-9
+
+
+def test_lyapunov_variant_with_zero_gamma_is_plain_adaptive(robot):
+    runs = [
+        simulate(robot, make(robot, references=PAPER_REFERENCES), tr.paper())
+        for make in (
+            lambda r, **k: as_controller(r, sync_weight=0.0, variant="lyapunov", **k),
+            adaptive_controller,
+        )
+    ]
+    np.testing.assert_array_equal(runs[0].torque, runs[1].torque)
