@@ -401,8 +401,19 @@ def _relative(path: Path) -> str:
 
 def build_sections(frame: pd.DataFrame, sweep_dir: Path, out_dir: Path) -> list[Section]:
     variables = swept_variables(frame)
+    controller_column = f"cfg.{CONTROLLER_PREFIX}name"
     condition = [v for v in variables if not v.startswith(f"cfg.{CONTROLLER_PREFIX}")]
+    # The A-S runs' own gains (Gamma, K_C, ...) are not part of the pairing, but the benefit
+    # is broken down by them as by any swept variable.
+    breakdown = condition + [
+        v for v in variables if v.startswith(f"cfg.{CONTROLLER_PREFIX}") and v != controller_column
+    ]
     pairs = pair_controllers(frame, variables)
+    breakdown = [
+        column
+        for column in breakdown
+        if _label(column) in pairs and pairs[_label(column)].astype(str).nunique() > 1
+    ]
     counts = frame["status"].value_counts()
     experiment = frame["cfg.experiment_name"].iloc[0] if "cfg.experiment_name" in frame else ""
     made_by = (
@@ -429,7 +440,7 @@ def build_sections(frame: pd.DataFrame, sweep_dir: Path, out_dir: Path) -> list[
             "**simulation only**, labelled `oracle = True` in the tables."
         )
     sections = [
-        Section("Main finding", _conclusion(pairs, condition, out_dir / "tuned.json")),
+        Section("Main finding", _conclusion(pairs, breakdown, out_dir / "tuned.json")),
         overview,
     ]
     benefit = Section("Synchronization benefit (A-S vs plain adaptive)")
@@ -438,19 +449,17 @@ def build_sections(frame: pd.DataFrame, sweep_dir: Path, out_dir: Path) -> list[
         "controller (plain adaptive is A-S with Gamma = 0). Ratio = |A-S error| / |adaptive "
         "error|: below 1, the synchronization error helps."
     )
-    benefit.text += _benefit_sentences(pairs, condition)
+    benefit.text += _benefit_sentences(pairs, breakdown)
     benefit.text += _controller_sentences(frame)
     if not pairs.empty:
         benefit.tables.append(_ratio_summary(pairs, None))
-        for column in condition:
+        for column in breakdown:
             if _label(column) in pairs:
                 benefit.tables.append(_ratio_summary(pairs, _label(column)))
     sections.append(benefit)
     if variables:
         plots = Section("Against each swept variable")
-        for variable in variables:
-            if variable.startswith(f"cfg.{CONTROLLER_PREFIX}"):
-                continue
+        for variable in breakdown or condition:
             plots.figures.append(_plot_against(frame, pairs, variable, out_dir))
         sections.append(plots)
     completed = frame[frame["status"] == "completed"]

@@ -167,3 +167,26 @@ def test_submitit_local_launcher(tmp_path):
     ]
     assert statuses == ["completed", "completed"]
     assert (tmp_path / "reports" / "s" / "report.md").is_file()
+
+
+def test_benefit_is_broken_down_by_the_as_gains(tmp_path):
+    process = run_cli(
+        [
+            "--multirun",
+            "controller=as,adaptive",
+            "controller.Gamma=0.5,2",
+            f"hydra.sweep.dir={tmp_path}/sweep",
+            f"report.out_root={tmp_path}/r",
+            "report.name=g",
+        ],
+        cwd=tmp_path,
+    )
+    assert process.returncode == 0, process.stderr
+    text = (tmp_path / "r" / "g" / "report.md").read_text()
+    assert "| controller.Gamma | pairs |" in text
+    assert "controller.Gamma (x: " in text  # named in the main finding
+    pairs = pair_controllers(
+        collect(tmp_path / "sweep"), swept_variables(collect(tmp_path / "sweep"))
+    )
+    ratios = pairs.set_index("controller.Gamma")["ratio x max"]
+    assert ratios[2.0] < ratios[0.5] < 1.0  # more synchronization, more benefit on this move
