@@ -8,3 +8,7 @@ Gamma: 1.03
 Lambda: 0.04
 K_C: 1.0
 variant: printed   # printed: eqs. 10-12 as printed | lyapunov: Lyapunov argument holds exactly
+# q_ddot in u_dot, which no sensor gives: desired (q_d_ddot; default) | filtered_difference
+# (stable only if Gamma (1 + Lambda K_C) < coth(accel_filter_rate / (2 control_rate))).
+accel_estimate: desired
+accel_filter_rate: 10000.0   # rad/s

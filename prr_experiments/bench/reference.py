@@ -128,8 +128,11 @@ class NumpyController:
     """
 
     def __init__(self, robot: PRRRobot, params: np.ndarray, home_pose):
-        if params[lay.P_VARIANT] != lay.VARIANT_PRINTED:
-            raise NotImplementedError("the numpy reference implements the printed A-S variant only")
+        if params[lay.P_VARIANT] != lay.VARIANT_PRINTED or params[lay.P_ACCEL_ESTIMATE] != 0:
+            raise NotImplementedError(
+                "the numpy reference implements the printed A-S variant with accel_estimate "
+                "'desired' only"
+            )
         self.model = NumpyModel(robot)
         self.params = params
         p = lambda block: params[lay.PARAM_BLOCKS[block]]  # noqa: E731

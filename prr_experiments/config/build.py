@@ -219,6 +219,8 @@ def build_controller(
         "control_rate": "sim.control_rate",
         "torque_limit": "sim.torque_limit",
         "variant": "controller.variant",
+        "accel_estimate": "controller.accel_estimate",
+        "accel_filter_rate": "controller.accel_filter_rate",
     }
     try:
         if name == "pd":
@@ -245,6 +247,8 @@ def build_controller(
         if name == "adaptive":
             return adaptive_controller(model, **common)
         common["variant"] = controller.variant
+        common["accel_estimate"] = controller.accel_estimate
+        common["accel_filter_rate"] = controller.accel_filter_rate
         if controller.Gamma <= 0.0 or not math.isfinite(controller.Gamma):
             raise ConfigError(
                 f"controller.Gamma = {controller.Gamma!r} is not allowed for controller 'as': "

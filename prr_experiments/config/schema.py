@@ -95,6 +95,8 @@ class ControllerConfig:
     Lambda: float = 0.04  # paper
     K_C: float = 1.0  # not in the paper: identity
     variant: str = "printed"  # printed (eqs. 10-12 as printed) | lyapunov (docs/controllers.md)
+    accel_estimate: str = "desired"  # q_ddot in u_dot: desired | filtered_difference
+    accel_filter_rate: float = 10_000.0  # rad/s, filtered_difference only
     K_p: float = 2.0e5  # pd (N/m)
     K_d: float = 2.0e3  # pd (N s/m)
     feedforward: bool = True  # pd: add the nominal inverse dynamics of the reference

@@ -28,6 +28,10 @@ ESTIMATOR_MODES = {
 }
 
 VARIANTS = {"printed": lay.VARIANT_PRINTED, "lyapunov": lay.VARIANT_LYAPUNOV}
+ACCEL_ESTIMATES = {
+    "desired": lay.ACCEL_DESIRED,
+    "filtered_difference": lay.ACCEL_FILTERED_DIFFERENCE,
+}
 
 CONTROL_STATUS_TEXT = {
     lay.CONTROL_OK: "ok",
@@ -271,6 +275,8 @@ def as_controller(
     torque_limit=None,
     kind: str = "as",
     variant: str = "printed",
+    accel_estimate: str = "desired",
+    accel_filter_rate: float = 10_000.0,
 ) -> Controller:
     """Adaptive synchronization control, paper eqs. 8-18, with the SPEC 5.2 resolutions.
 
@@ -290,13 +296,27 @@ def as_controller(
         ``printed``: eqs. 10-12 as printed (SPEC 5.2); ``lyapunov``: ``e* = e + Gamma int(eps)``
         with a reference velocity for which the Lyapunov argument holds exactly
         (``docs/controllers.md``).
+    accel_estimate : {"desired", "filtered_difference"}
+        The joint acceleration in ``u_dot`` (printed variant): ``desired`` uses ``q_d_ddot``
+        (default); ``filtered_difference`` a backward difference of the measured velocity
+        filtered at ``accel_filter_rate`` (rad/s). Stability limits: ``docs/controllers.md``.
     """
+    if accel_estimate not in ACCEL_ESTIMATES:
+        raise ValueError(
+            f"accel_estimate = {accel_estimate!r} is not allowed; allowed: {list(ACCEL_ESTIMATES)}"
+        )
+    if not (math.isfinite(accel_filter_rate) and accel_filter_rate > 0):
+        raise ValueError(
+            f"accel_filter_rate = {accel_filter_rate!r} is not allowed: it must be > 0"
+        )
     if variant not in VARIANTS:
         raise ValueError(f"variant = {variant!r} is not allowed; allowed: {list(VARIANTS)}")
     estimator = EstimatorSettings() if estimator is None else estimator
     params = _base_params(model, control_rate, torque_limit)
     params[lay.P_KIND] = lay.KIND_SYNC_ADAPTIVE
     params[lay.P_VARIANT] = VARIANTS[variant]
+    params[lay.P_ACCEL_ESTIMATE] = ACCEL_ESTIMATES[accel_estimate]
+    params[lay.P_ACCEL_FILTER_RATE] = accel_filter_rate
     params[lay.PARAM_BLOCKS["gain_a"]] = _diagonal("K_r", sliding_gain)
     params[lay.PARAM_BLOCKS["gain_b"]] = _diagonal("K_e", coupled_gain)
     params[lay.PARAM_BLOCKS["gamma"]] = _diagonal("Gamma", sync_weight, positive=False)

@@ -15,6 +15,7 @@ import numpy as np
 
 from prr_experiments._jit import jit
 from prr_experiments.control.layout import (
+    ACCEL_FILTERED_DIFFERENCE,
     CONTROL_FK_FAILED,
     CONTROL_OK,
     CONTROL_REFERENCE_UNREACHABLE,
@@ -33,6 +34,8 @@ from prr_experiments.control.layout import (
     O_SYNC,
     O_TORQUE,
     O_TRACKING,
+    P_ACCEL_ESTIMATE,
+    P_ACCEL_FILTER_RATE,
     P_DT,
     P_ESTIMATE_MASK,
     P_ESTIMATOR,
@@ -53,6 +56,7 @@ from prr_experiments.control.layout import (
     P_THETA_TRUE,
     P_TORQUE_LIMIT,
     P_VARIANT,
+    S_ACCEL_ESTIMATE,
     S_APPLIED_FORCE,
     S_F_FORCE,
     S_F_FRICTION,
@@ -64,6 +68,7 @@ from prr_experiments.control.layout import (
     S_PREV_FRICTION,
     S_PREV_MOMENTUM,
     S_PREV_TRANSPOSE,
+    S_PREVIOUS_Q_DOT,
     S_STEPS,
     S_SYNC_INTEGRAL,
     S_THETA,
@@ -239,6 +244,22 @@ def _estimator_update(params, state, buffers, pose_rate, regressor, sliding, out
 
 
 @jit
+def _filtered_acceleration(params, state, q_dot):
+    """``q_ddot`` estimate: backward difference of the measured velocity through a first-order
+    filter of rate ``accel_filter_rate`` (zero at the first sample, which is at rest)."""
+    dt = params[P_DT]
+    alpha = math.exp(-params[P_ACCEL_FILTER_RATE] * dt)
+    estimate = np.empty(3)
+    for leg in range(3):
+        raw = 0.0 if state[S_STEPS] == 0.0 else (q_dot[leg] - state[S_PREVIOUS_Q_DOT + leg]) / dt
+        value = alpha * state[S_ACCEL_ESTIMATE + leg] + (1.0 - alpha) * raw
+        state[S_ACCEL_ESTIMATE + leg] = value
+        state[S_PREVIOUS_Q_DOT + leg] = q_dot[leg]
+        estimate[leg] = value
+    return estimate
+
+
+@jit
 def controller_step(geom, link_length, params, state, reference, q, q_dot, out):
     """One sample of the controller: measurements in, motor torques out.
 
@@ -347,11 +368,14 @@ def controller_step(geom, link_length, params, state, reference, q, q_dot, out):
             coupled = tracking + gamma * synchronization  # e* (eq. 10)
             ref_rate = q_d_dot - gamma * tracking_rate - lam * coupled  # u (eq. 11)
             sliding = q_dot - ref_rate  # r (eq. 12, first line)
-            # u_dot with q_ddot replaced by q_d_ddot: e_ddot = 0 and
-            # eps_dot = K_C (q_d_ddot - J_P_dot X_d_dot - J_P X_d_ddot)  (SPEC 5.2).
-            sync_rate = sync_gain * (q_d_ddot - jac_rate @ rate_d - jac @ accel_d)
+            # u_dot needs q_ddot, which no sensor gives (SPEC 5.2). Default: q_ddot replaced by
+            # q_d_ddot, so e_ddot = 0 and eps_dot = K_C (q_d_ddot - J_P_dot X_d_dot - J_P X_d_ddot).
+            accel = q_d_ddot
+            if int(params[P_ACCEL_ESTIMATE]) == ACCEL_FILTERED_DIFFERENCE:
+                accel = _filtered_acceleration(params, state, q_dot)
+            sync_rate = sync_gain * (accel - jac_rate @ rate_d - jac @ accel_d)
             coupled_rate = tracking_rate + gamma * sync_rate
-            ref_accel = q_d_ddot - lam * coupled_rate
+            ref_accel = q_d_ddot - gamma * (accel - q_d_ddot) - lam * coupled_rate
         regressor_into(measured, ref_rate, ref_accel, regressor)
         theta_hat = state[S_THETA : S_THETA + N_PARAMETERS]
         force[:] = (

@@ -32,6 +32,10 @@ ESTIMATOR_ORACLE = 3  # prediction error from the true parameters: simulation on
 VARIANT_PRINTED = 0
 VARIANT_LYAPUNOV = 1
 
+# Joint acceleration used in u_dot by the printed variant (SPEC 5.2).
+ACCEL_DESIRED = 0  # q_ddot taken as q_d_ddot (error accelerations zero)
+ACCEL_FILTERED_DIFFERENCE = 1  # filtered backward difference of the measured q_dot
+
 PARAM_BLOCKS, PARAM_SIZE = _blocks(
     ("kind", 1),
     ("dt", 1),
@@ -53,6 +57,8 @@ PARAM_BLOCKS, PARAM_SIZE = _blocks(
     ("theta_true", 6),  # oracle only (nan otherwise)
     ("fk_tolerance", 1),
     ("variant", 1),  # A-S: VARIANT_PRINTED or VARIANT_LYAPUNOV
+    ("accel_estimate", 1),  # A-S printed: ACCEL_DESIRED or ACCEL_FILTERED_DIFFERENCE
+    ("accel_filter_rate", 1),  # rad/s of the first-order filter on the differenced velocity
 )
 
 STATE_BLOCKS, STATE_SIZE = _blocks(
@@ -70,6 +76,8 @@ STATE_BLOCKS, STATE_SIZE = _blocks(
     ("applied_force", 3),  # F_a held since the last sample (N)
     ("steps", 1),
     ("sync_integral", 3),  # variant lyapunov: sigma, the integral of eps
+    ("previous_q_dot", 3),  # accel_estimate filtered_difference
+    ("accel_estimate", 3),  # its filtered estimate of q_ddot
 )
 
 #: Per-step outputs written by the controller step (one row of the run log).
@@ -108,6 +116,7 @@ P_THETA_NOMINAL, P_ESTIMATE_MASK, P_ESTIMATOR = (
 P_FILTER_RATE, P_FORGETTING, P_GAIN_BOUND = _P["filter_rate"], _P["forgetting"], _P["gain_bound"]
 P_P_INITIAL, P_THETA_TRUE, P_FK_TOLERANCE = _P["p_initial"], _P["theta_true"], _P["fk_tolerance"]
 P_VARIANT = _P["variant"]
+P_ACCEL_ESTIMATE, P_ACCEL_FILTER_RATE = _P["accel_estimate"], _P["accel_filter_rate"]
 
 S_POSE, S_THETA, S_GAIN, S_NORM_VECTOR = (
     _S["pose_estimate"],
@@ -127,6 +136,7 @@ S_PREV_MOMENTUM, S_PREV_TRANSPOSE, S_PREV_FRICTION = (
 )
 S_F_FORCE, S_APPLIED_FORCE, S_STEPS = _S["filtered_force"], _S["applied_force"], _S["steps"]
 S_SYNC_INTEGRAL = _S["sync_integral"]
+S_PREVIOUS_Q_DOT, S_ACCEL_ESTIMATE = _S["previous_q_dot"], _S["accel_estimate"]
 
 O_TORQUE, O_FORCE, O_Q_DESIRED, O_Q_DOT_DESIRED = (
     _O["torque"],

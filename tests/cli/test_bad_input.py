@@ -17,6 +17,7 @@ CASES = [
     (["controller=pd", "controller.K_d=0"], 2, ["controller.K_d = 0.0", "> 0"]),
     (["controller.Gamma=-1"], 2, ["controller.Gamma = -1.0", "> 0"]),
     (["controller.variant=exact"], 2, ["controller.variant = 'exact'", "lyapunov"]),
+    (["controller.accel_estimate=kalman"], 2, ["controller.accel_estimate = 'kalman'", "desired"]),
     (
         ["estimator.initial_gain=[1,1,1,1,1,-1]"],
         2,

@@ -232,3 +232,31 @@ def test_lyapunov_variant_with_zero_gamma_is_plain_adaptive(robot):
         )
     ]
     np.testing.assert_array_equal(runs[0].torque, runs[1].torque)
+
+
+@pytest.mark.parametrize(
+    ("filter_rate", "gamma", "stable"),
+    [
+        (1e6, 0.9, True),  # (almost) unfiltered: the limit is Gamma (1 + Lambda K_C) < 1
+        (1e6, 1.03, False),  # ... which the paper's own Gamma breaks
+        (1e4, 1.9, True),  # filtered at 10,000 rad/s, 10 kHz: limit Gamma < 2.08
+        (1e4, 2.3, False),
+    ],
+)
+def test_filtered_difference_stability_limit(robot, filter_rate, gamma, stable):
+    """The algebraic loop of a differenced-velocity acceleration: with the filter pole
+    a = exp(-w_f T) the loop is stable iff Gamma (1 + Lambda K_C) < (1 + a) / (1 - a)."""
+    alpha = np.exp(-filter_rate / 10_000.0)
+    predicted = gamma * (1 + 0.04 * 1.0) < (1 + alpha) / (1 - alpha)
+    assert predicted == stable
+    controller = as_controller(
+        robot,
+        sync_weight=gamma,
+        estimator=EstimatorSettings(mode="none"),
+        accel_estimate="filtered_difference",
+        accel_filter_rate=filter_rate,
+    )
+    result = simulate(robot, controller, tr.paper(), SimSettings(settle_time=0.1))
+    assert (result.status == "completed") == stable, result.reason
+    if stable:
+        assert np.max(np.abs(result.torque)) < 30.0
