@@ -322,6 +322,15 @@ def _tuned_section(path: Path) -> Section | None:
             "- At the edge of the search range (within a factor 1.25 of a bound; a wider range "
             "might do better): " + "; ".join(edges) + "."
         )
+    synchronization = tuned.get("as", {}).get("gains", {}).get("Gamma")
+    if synchronization is not None:
+        from prr_experiments.cli.tune import SEARCH_SPACES
+
+        if synchronization < 1.25 * SEARCH_SPACES["as"]["Gamma"][0]:
+            section.text.append(
+                f"- The tuned A-S has Gamma = {synchronization:.3g}, the bottom of its range: under "
+                "these conditions the tuner switches the synchronization term off."
+            )
     trials = sorted({entry["trials"] for entry in tuned.values()})
     section.text.append(
         f"- With {', '.join(map(str, trials))} trials per controller, differences of a few "
