@@ -51,6 +51,15 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
         check_reference(robot, settings, times, references)
     except TrajectoryError as error:
         raise ConfigError(f"trajectory (kind {cfg.trajectory.kind!r}): {error}") from error
+    if any(settings.initial_offset):
+        start = references[0, :3] + settings.initial_offset
+        try:
+            robot.check_pose(start)
+        except ValueError as error:
+            raise ConfigError(
+                f"sim.initial_offset = {list(settings.initial_offset)} is not allowed: the plant "
+                f"would start at an unusable pose: {error}"
+            ) from error
     try:
         true_theta = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
     except ValueError as error:

@@ -40,6 +40,15 @@ CASES = [
     (["sim.duration=-1"], 2, ["sim.duration = -1.0", "allowed range"]),
     (["sim.substeps=0"], 2, ["sim.substeps = 0", "[1, 1000]"]),
     (["payload.mass=-3"], 2, ["payload.mass = -3.0", "allowed range [0, 100]"]),
+    (["sim.initial_offset=[0.1,0,0]"], 2, ["sim.initial_offset = [0.1, 0.0, 0.0]", "+-0.05"]),
+    (
+        [
+            "robot.stroke_limits=[[0.13,0.3],[0.13,0.3],[0.13,0.3]]",
+            "sim.initial_offset=[0,-0.03,0]",
+        ],
+        2,
+        ["sim.initial_offset = [0.0, -0.03, 0.0]", "unusable pose", "stroke"],
+    ),
     (["payload.mass=1e6"], 2, ["payload.mass = 1000000.0", "allowed range [0, 100]"]),
     (["objective=speed"], 2, ["objective = 'speed'", "x_err_max_mm"]),
 ]
