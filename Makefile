@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test lint figures clean
+.PHONY: run test lint figures bench paper-report clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,6 +21,12 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check prr_experiments tests scripts
 	$(BIN)/ruff format --check prr_experiments tests scripts
+
+bench: $(STAMP)
+	$(BIN)/prr-bench
+
+paper-report: $(STAMP)
+	$(BIN)/prr-paper-report --out reports/paper
 
 figures: $(STAMP)
 	$(BIN)/python scripts/plot_geometry.py docs/figures/geometry.png
