@@ -4,7 +4,8 @@ One MuJoCo step per control period with MuJoCo's RK4 (Euler and implicitfast lag
 ``v dt / 2``: not accurate enough here), the loop constraints stiff but resolvable: ``solref``
 time constant of two steps, ``solimp`` 0.9999. The controller measures MuJoCo's own slider
 joint state (through the same sensor model); our kinematics only check the run's health
-(workspace, singularities). The largest loop-closure residual is reported as a health metric.
+(workspace, singularities). The largest loop-closure residual is reported as a health metric. The loop itself is
+:func:`prr_experiments.sim.reference.run_stepped_loop`, shared with the scipy reference plant.
 """
 
 from __future__ import annotations
@@ -13,11 +14,9 @@ import numpy as np
 
 from prr_experiments.control.layout import (
     O_TORQUE,
-    P_DT,
 )
 from prr_experiments.mujoco.mjcf import build_mjcf, joint_state
 from prr_experiments.robot import PRRRobot
-from prr_experiments.sim import loop
 
 try:
     import mujoco
@@ -86,61 +85,24 @@ class MujocoPlant:
         return float(np.max(np.abs(self.data.efc_pos[:count]))) if count else 0.0
 
 
-def run_mujoco_loop(
-    robot,
-    limits,
-    strokes,
-    theta_before,
-    theta_after,
-    step_index,
-    initial_state,
-    sensor,
-    noise,
-    control_geom,
-    control_length,
-    params,
-    state,
-    references,
-    logs,
-):
-    """Same contract as :func:`prr_experiments.sim.loop.run_closed_loop`; returns
-    ``(status, samples_done, detail, leg, residuals)``."""
-    log_output = logs[2]
-    period = params[P_DT]
-    n = references.shape[0]
-    plant = MujocoPlant(
-        robot, period, theta_before[0] - robot.theta[0], theta_before[1] - robot.theta[1]
-    )
-    plant.set_state(initial_state[:3], initial_state[3:])
-    residuals = np.zeros(n)
-    residuals[0] = plant.residual()
-    geom, length = robot.packed_geometry, robot.link_length
-    for k in range(n):
-        plant_state = np.ascontiguousarray(plant.platform_state())
-        # The controller measures MuJoCo's own slider joints, not our kinematics.
-        joint_state = np.concatenate(plant.sliders())
-        status, detail, leg = loop.control_sample(
-            k,
-            geom,
-            length,
-            limits,
-            strokes,
-            plant_state,
-            joint_state,
-            sensor,
-            noise,
-            control_geom,
-            control_length,
-            params,
-            state,
-            references,
-            *logs,
+class SteppedMujocoPlant(MujocoPlant):
+    """:class:`MujocoPlant` with the interface of
+    :func:`prr_experiments.sim.reference.run_stepped_loop` and a payload step."""
+
+    def __init__(self, robot, period, theta_before, theta_after, step_index, initial_state):
+        super().__init__(
+            robot, period, theta_before[0] - robot.theta[0], theta_before[1] - robot.theta[1]
         )
-        if status != loop.RUN_COMPLETED:
-            return status, k, detail, leg, residuals[:k]
-        if k == n - 1:
-            break
-        if k == step_index and step_index > 0:
-            plant.set_platform(theta_after[0], theta_after[1])
-        residuals[k + 1] = plant.step(log_output[k, O_TORQUE : O_TORQUE + 3])
-    return loop.RUN_COMPLETED, n, loop.DETAIL_NONE, -1, residuals
+        self.theta_after, self.step_index = theta_after, step_index
+        self.set_state(initial_state[:3], initial_state[3:])
+        self.residuals = [self.residual()]
+
+    def joint_state(self) -> np.ndarray:
+        # The controller measures MuJoCo's own slider joints, not our kinematics.
+        return np.concatenate(self.sliders())
+
+    def advance(self, k: int, output: np.ndarray) -> bool:
+        if k == self.step_index and self.step_index > 0:
+            self.set_platform(self.theta_after[0], self.theta_after[1])
+        self.residuals.append(self.step(output[O_TORQUE : O_TORQUE + 3]))
+        return True

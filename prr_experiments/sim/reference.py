@@ -1,6 +1,10 @@
-"""Adaptive-step reference loop: the same samples and controller, the plant by ``solve_ivp``.
+"""Plants advanced from Python, one control period at a time, around the same samples.
 
-Slow (Python per period) and meant for checking the fixed-step RK4 loop, not for sweeps.
+:func:`run_stepped_loop` is the loop for plants that cannot live inside the compiled one: the
+adaptive-step reference (:class:`ScipyPlant`, ``solve_ivp`` across each period, slow and meant
+for checking the fixed-step RK4 loop) and MuJoCo (:mod:`prr_experiments.mujoco.plant`). Every
+sample goes through the same compiled :func:`~prr_experiments.sim.loop.control_sample` as the
+RK4 loop.
 """
 
 from __future__ import annotations
@@ -25,15 +29,73 @@ class _LeftWorkspace(Exception):
     pass
 
 
-def run_reference_loop(
+class ScipyPlant:
+    """Our model integrated by DOP853 across each period (the reference integrator)."""
+
+    def __init__(
+        self,
+        geom,
+        link_length,
+        theta_before,
+        theta_after,
+        step_index,
+        initial_state,
+        period,
+        rtol,
+        atol,
+    ):
+        self.geom, self.link_length = geom, link_length
+        self.theta_before, self.theta_after, self.step_index = theta_before, theta_after, step_index
+        self.state = np.ascontiguousarray(initial_state, dtype=float).copy()
+        self.period, self.rtol, self.atol = period, rtol, atol
+        self._buffers = new_state_buffers()
+        self._scratch = np.empty((4, 3, 3))
+        self._derivative = np.empty(6)
+        self._joints = np.empty(6)
+
+    def platform_state(self) -> np.ndarray:
+        return self.state
+
+    def joint_state(self) -> np.ndarray:
+        joint_state_into(self.geom, self.link_length, self.state, self._joints)
+        return self._joints
+
+    def advance(self, k: int, output: np.ndarray) -> bool:
+        """Hold this sample's force over one period; False if the plant left the workspace."""
+        theta = self.theta_after if k >= self.step_index else self.theta_before
+        force = output[O_FORCE : O_FORCE + 3].copy()
+
+        def rhs(_t, y):
+            code = plant_derivative_into(
+                self.geom,
+                self.link_length,
+                theta,
+                np.ascontiguousarray(y),
+                force,
+                self._buffers,
+                self._scratch,
+                self._derivative,
+            )
+            if code != STATUS_OK:
+                raise _LeftWorkspace
+            return self._derivative.copy()
+
+        try:
+            solution = solve_ivp(
+                rhs, (0.0, self.period), self.state, method="DOP853", rtol=self.rtol, atol=self.atol
+            )
+        except _LeftWorkspace:
+            return False
+        self.state = np.ascontiguousarray(solution.y[:, -1])
+        return True
+
+
+def run_stepped_loop(
+    plant,
     plant_geom,
     plant_length,
     limits,
     strokes,
-    theta_before,
-    theta_after,
-    step_index,
-    initial_state,
     sensor,
     noise,
     control_geom,
@@ -42,29 +104,20 @@ def run_reference_loop(
     state,
     references,
     logs,
-    period,
-    rtol,
-    atol,
 ):
-    """Same contract as :func:`prr_experiments.sim.loop.run_closed_loop` (``logs`` is the
-    tuple of its five log arrays); the plant is integrated by DOP853 across each period."""
-    log_plant, log_sensor, log_output, log_theta, log_gain = logs
+    """Same contract as :func:`prr_experiments.sim.loop.run_closed_loop` for a ``plant`` with
+    ``platform_state()``, ``joint_state()`` (its true ``q, q_dot``) and ``advance(k, output)``."""
     n = references.shape[0]
-    plant_state = initial_state.copy()
-    buffers = new_state_buffers()
-    scratch = np.empty((4, 3, 3))
-    derivative = np.empty(6)
-    joint_state = np.empty(6)
+    log_output = logs[2]
     for k in range(n):
-        joint_state_into(plant_geom, plant_length, plant_state, joint_state)
         status, detail, leg = control_sample(
             k,
             plant_geom,
             plant_length,
             limits,
             strokes,
-            plant_state,
-            joint_state,
+            np.ascontiguousarray(plant.platform_state()),
+            np.ascontiguousarray(plant.joint_state()),
             sensor,
             noise,
             control_geom,
@@ -72,33 +125,12 @@ def run_reference_loop(
             params,
             state,
             references,
-            log_plant,
-            log_sensor,
-            log_output,
-            log_theta,
-            log_gain,
+            *logs,
         )
         if status != RUN_COMPLETED:
             return status, k, detail, leg
         if k == n - 1:
             break
-        theta = theta_after if k >= step_index else theta_before
-        force = log_output[k, O_FORCE : O_FORCE + 3].copy()
-
-        def rhs(_t, y, theta=theta, force=force):
-            y = np.ascontiguousarray(y)
-            code = plant_derivative_into(
-                plant_geom, plant_length, theta, y, force, buffers, scratch, derivative
-            )
-            if code != STATUS_OK:
-                raise _LeftWorkspace
-            return derivative.copy()
-
-        try:
-            solution = solve_ivp(
-                rhs, (0.0, period), plant_state, method="DOP853", rtol=rtol, atol=atol
-            )
-        except _LeftWorkspace:
+        if not plant.advance(k, log_output[k]):
             return RUN_LEFT_WORKSPACE, k + 1, DETAIL_UNREACHABLE, -1
-        plant_state = np.ascontiguousarray(solution.y[:, -1])
     return RUN_COMPLETED, n, DETAIL_NONE, -1

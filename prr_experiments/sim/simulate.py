@@ -12,7 +12,7 @@ from prr_experiments.control.controllers import CONTROL_STATUS_TEXT
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.model import _format_pose
 from prr_experiments.sim import loop
-from prr_experiments.sim.reference import run_reference_loop
+from prr_experiments.sim.reference import ScipyPlant, run_stepped_loop
 from prr_experiments.sim.result import STATUS_NAMES, SimulationResult
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
 from prr_experiments.trajectories import TrajectoryError
@@ -183,26 +183,40 @@ def simulate(
         references,
     )
     metadata = {"integrator": settings.integrator, "substeps": settings.substeps, "plant": "model"}
-    if settings.plant == "mujoco":
-        from prr_experiments.mujoco.plant import run_mujoco_loop
-
-        status, done, detail, leg, residuals = run_mujoco_loop(
-            robot, *common[2:], sensor, noise, *control, logs
-        )
-        metadata = {
-            "integrator": "mujoco_rk4",
-            "substeps": 1,
-            "plant": "mujoco",
-            "constraint_residual_max_m": float(np.max(residuals)) if residuals.size else 0.0,
-        }
-    elif settings.integrator == "rk4":
+    if settings.integrator == "rk4" and settings.plant == "model":
         status, done, detail, leg = loop.run_closed_loop(
             *common, settings.substeps, sensor, noise, *control, *logs
         )
     else:
-        status, done, detail, leg = run_reference_loop(
-            *common, sensor, noise, *control, logs, period, settings.rtol, settings.atol
+        if settings.plant == "mujoco":
+            from prr_experiments.mujoco.plant import SteppedMujocoPlant
+
+            plant = SteppedMujocoPlant(
+                robot, period, theta_before, theta_loaded, step_index, initial_state
+            )
+        else:
+            plant = ScipyPlant(
+                robot.packed_geometry,
+                robot.link_length,
+                theta_before,
+                theta_loaded,
+                step_index,
+                initial_state,
+                period,
+                settings.rtol,
+                settings.atol,
+            )
+        status, done, detail, leg = run_stepped_loop(
+            plant, *common[:4], sensor, noise, *control, logs
         )
+        if settings.plant == "mujoco":
+            residuals = plant.residuals[: max(int(done), 1)]
+            metadata = {
+                "integrator": "mujoco_rk4",
+                "substeps": 1,
+                "plant": "mujoco",
+                "constraint_residual_max_m": float(np.max(residuals)),
+            }
     return _assemble(
         times,
         references,
