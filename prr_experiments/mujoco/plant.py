@@ -4,8 +4,9 @@ One MuJoCo step per control period with MuJoCo's RK4 (Euler and implicitfast lag
 ``v dt / 2``: not accurate enough here), the loop constraints stiff but resolvable: ``solref``
 time constant of two steps, ``solimp`` 0.9999. The controller measures MuJoCo's own slider
 joint state (through the same sensor model); our kinematics only check the run's health
-(workspace, singularities). The largest loop-closure residual is reported as a health metric. The loop itself is
-:func:`prr_experiments.sim.reference.run_stepped_loop`, shared with the scipy reference plant.
+(workspace, singularities). The largest loop-closure residual is reported as a health
+metric. The loop itself is :func:`prr_experiments.sim.reference.run_stepped_loop`, shared with
+the scipy reference plant.
 """
 
 from __future__ import annotations
