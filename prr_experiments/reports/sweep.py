@@ -324,9 +324,7 @@ def _tuned_section(path: Path) -> Section | None:
         )
     synchronization = tuned.get("as", {}).get("gains", {}).get("Gamma")
     if synchronization is not None:
-        from prr_experiments.cli.tune import SEARCH_SPACES
-
-        if synchronization < 1.25 * SEARCH_SPACES["as"]["Gamma"][0]:
+        if _edge("as", "Gamma", synchronization) == "low":
             section.text.append(
                 f"- The tuned A-S has Gamma = {synchronization:.3g}, the bottom of its range: under "
                 "these conditions the tuner switches the synchronization term off."
@@ -347,14 +345,26 @@ def _tuned_section(path: Path) -> Section | None:
     return section
 
 
+def _edge(controller: str, gain: str, value: float) -> str | None:
+    """``"low"`` or ``"high"`` if a tuned gain is within a factor 1.25 of a search bound."""
+    from prr_experiments.cli.tune import SEARCH_SPACES
+
+    low, high = SEARCH_SPACES.get(controller, {}).get(gain, (0.0, math.inf))
+    if value < 1.25 * low:
+        return "low"
+    if value > high / 1.25:
+        return "high"
+    return None
+
+
 def _gains_at_edges(tuned: dict) -> list[str]:
     from prr_experiments.cli.tune import SEARCH_SPACES
 
     edges = []
     for controller, entry in tuned.items():
         for gain, value in entry["gains"].items():
-            low, high = SEARCH_SPACES.get(controller, {}).get(gain, (0.0, math.inf))
-            if value < 1.25 * low or value > high / 1.25:
+            if _edge(controller, gain, value):
+                low, high = SEARCH_SPACES[controller][gain]
                 edges.append(f"{controller} {gain} = {value:.4g} (range {low:g} to {high:g})")
     return edges
 

@@ -8,7 +8,7 @@ Python object.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -226,13 +226,8 @@ class RobotParameters:
             raise ValueError(
                 f"payload inertia = {inertia!r} is not allowed: it must be finite and >= 0"
             )
-        return RobotParameters(
+        return replace(
+            self,
             platform_mass=self.platform_mass + mass,
             platform_inertia=self.platform_inertia + inertia,
-            link_mass=self.link_mass,
-            link_inertia=self.link_inertia,
-            slider_mass=self.slider_mass,
-            motor_inertia=self.motor_inertia,
-            screw_lead=self.screw_lead,
-            viscous_friction=self.viscous_friction,
         )

@@ -269,10 +269,6 @@ def forward_kinematics_into(geom, link_length, q, guess, pose_out, tolerance, ma
     """
     q_trial = np.empty(3)
     residual = np.empty(3)
-    link_vectors = np.empty((3, 2))
-    offsets = np.empty((3, 2))
-    rows = np.empty((3, 3))
-    deltas = np.empty(3)
     jac = np.empty((3, 3))
     jac_inv = np.empty((3, 3))
     trial = np.empty(3)
@@ -290,10 +286,7 @@ def forward_kinematics_into(geom, link_length, q, guess, pose_out, tolerance, ma
             return STATUS_OK, iteration
         if iteration == max_iterations:
             break
-        leg_terms_into(geom, pose_out, q_trial, link_vectors, offsets, rows, deltas)
-        for leg in range(3):
-            for c in range(3):
-                jac[leg, c] = rows[leg, c] / deltas[leg]
+        jacobian_into(geom, link_length, pose_out, q_trial, jac)
         if inverse3_into(jac, jac_inv) == 0.0 or not np.all(np.isfinite(jac)):
             return STATUS_GUIDE_SINGULAR, iteration
         step = 1.0
