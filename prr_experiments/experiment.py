@@ -21,9 +21,8 @@ from prr_experiments.config.build import (
     build_trajectory,
 )
 from prr_experiments.metrics import run_metrics
-from prr_experiments.sim import SimulationResult, simulate
-from prr_experiments.sim.simulate import check_reference, reference_samples, sample_times
-from prr_experiments.trajectories import TrajectoryError
+from prr_experiments.sim import RunSetupError, SimulationResult, execute, prepare_run
+from prr_experiments.sim.setup import reference_samples, sample_times
 
 #: Reference sampling rate (Hz) for scaling the estimator's P(0) by regressor column RMS.
 SCALING_RATE = 2_000.0
@@ -44,26 +43,8 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     payload = build_payload(cfg.payload)
     trajectory = build_trajectory(cfg.trajectory)
     settings = build_sim(cfg.sim)
-    duration = settings.duration or trajectory.duration + settings.settle_time
-    times = sample_times(duration, settings.control_rate)
-    references = reference_samples(trajectory, times)
-    try:
-        check_reference(robot, settings, times, references)
-    except TrajectoryError as error:
-        raise ConfigError(f"trajectory (kind {cfg.trajectory.kind!r}): {error}") from error
-    if any(settings.initial_offset):
-        start = references[0, :3] + settings.initial_offset
-        try:
-            robot.check_pose(start)
-        except ValueError as error:
-            raise ConfigError(
-                f"sim.initial_offset = {list(settings.initial_offset)} is not allowed: the plant "
-                f"would start at an unusable pose: {error}"
-            ) from error
-    try:
-        true_theta = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
-    except ValueError as error:
-        raise ConfigError(f"payload makes the model invalid: {error}") from error
+    duration = settings.run_duration(trajectory)
+    true_theta = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
     scaling = None
     if cfg.controller.name != "pd" and cfg.estimator.adapt and cfg.estimator.initial_gain is None:
         scaling_times = sample_times(duration, min(SCALING_RATE, settings.control_rate))
@@ -71,15 +52,19 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     controller = build_controller(
         cfg, robot, settings.control_rate, scaling, true_theta, settings.torque_limit
     )
-    return BuiltExperiment(robot, trajectory, controller, settings, payload)
+    try:
+        setup = prepare_run(robot, controller, trajectory, settings, payload)
+    except RunSetupError as error:
+        if error.key == "trajectory":
+            raise ConfigError(f"trajectory (kind {cfg.trajectory.kind!r}): {error}") from error
+        raise ConfigError(str(error)) from error
+    return BuiltExperiment(robot, trajectory, controller, settings, payload, setup)
 
 
 def run_experiment(cfg: DictConfig) -> ExperimentOutcome:
     """Build, simulate and measure one experiment. Simulation failures are a run status."""
     built = build_experiment(cfg)
-    result = simulate(
-        built.robot, built.controller, built.trajectory, built.settings, built.payload
-    )
+    result = execute(built.setup)
     return ExperimentOutcome(result, run_metrics(result), built)
 
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from prr_experiments.control import layout as lay
+from prr_experiments.control.records import ControlLaw, ControllerParams, EstimatorMode
 from prr_experiments.robot import PRRRobot
 
 ROTATE = np.array([[0.0, -1.0], [1.0, 0.0]])  # E, the 90-degree rotation
@@ -121,25 +121,24 @@ class NumpyModel:
 
 
 class NumpyController:
-    """The A-S / adaptive / PD step of :mod:`prr_experiments.control.core` in plain numpy.
+    """The A-S / adaptive / PD step of :mod:`prr_experiments.control.step` in plain numpy.
 
-    Reads the same ``params`` vector (layout :mod:`prr_experiments.control.layout`) and keeps
-    its state in attributes.
+    Reads the same :class:`~prr_experiments.control.records.ControllerParams` and keeps its
+    state in attributes.
     """
 
-    def __init__(self, robot: PRRRobot, params: np.ndarray, home_pose):
-        if params[lay.P_VARIANT] != lay.VARIANT_PRINTED or params[lay.P_ACCEL_ESTIMATE] != 0:
+    def __init__(self, robot: PRRRobot, params: ControllerParams, home_pose):
+        if params.law == ControlLaw.AS_LYAPUNOV or params.sync.acceleration_estimate != 0:
             raise NotImplementedError(
                 "the numpy reference implements the printed A-S variant with accel_estimate "
                 "'desired' only"
             )
         self.model = NumpyModel(robot)
         self.params = params
-        p = lambda block: params[lay.PARAM_BLOCKS[block]]  # noqa: E731
-        self.block = p
+        estimator = params.estimator
         self.pose = np.asarray(home_pose, dtype=float).copy()
-        self.theta_hat = p("theta_nominal").copy()
-        self.gain = np.diag(p("p_initial") * p("estimate_mask"))
+        self.theta_hat = params.theta_nominal.copy()
+        self.gain = np.diag(estimator.initial_gain * estimator.estimated)
         self.norm_vector = np.full(6, 1 / math.sqrt(6))
         self.filtered = np.zeros((3, 3, 6))
         self.previous = None
@@ -147,49 +146,49 @@ class NumpyController:
         self.applied_force = np.zeros(3)
 
     def step(self, reference, q, q_dot):
-        p, params, model = self.block, self.params, self.model
+        params, model = self.params, self.model
+        sync_gains = params.sync
         pose_d, rate_d, accel_d = reference[:3], reference[3:6], reference[6:]
         q_d, jac_d, jac_d_rate, _, _ = model.terms(pose_d, rate_d)
         q_d_dot = jac_d @ rate_d
         q_d_ddot = jac_d @ accel_d + jac_d_rate @ rate_d
-        self.pose = model.forward_kinematics(q, self.pose, params[lay.P_FK_TOLERANCE])
+        self.pose = model.forward_kinematics(q, self.pose, params.fk_tolerance)
         _, jac, _, _, _ = model.terms(self.pose, np.zeros(3))
         pose_rate = np.linalg.solve(jac, q_dot)
         _, jac, jac_rate, mass_basis, bias_basis = model.terms(self.pose, pose_rate)
         error, error_rate = q - q_d, q_dot - q_d_dot
-        sync = p("sync_gain") * (q_dot - jac @ rate_d)
-        kind = int(params[lay.P_KIND])
-        if kind == lay.KIND_PD:
-            force = -p("gain_a") * error - p("gain_b") * error_rate
-            if params[lay.P_FEEDFORWARD]:
+        sync = sync_gains.K_C * (q_dot - jac @ rate_d)
+        if params.law == ControlLaw.PD:
+            force = -params.pd.K_p * error - params.pd.K_d * error_rate
+            if params.pd.feedforward:
                 _, _, _, mb, nb = model.terms(pose_d, rate_d)
-                theta = p("theta_nominal")
+                theta = params.theta_nominal
                 mass = np.tensordot(theta[:5], mb, axes=1)
                 bias = np.tensordot(theta[:5], nb, axes=1)
                 force = force + np.linalg.solve(jac_d.T, mass @ accel_d + bias @ rate_d)
                 force = force + theta[5] * q_d_dot
             regressor = sliding = None
         else:
-            gamma, lam = p("gamma"), p("lambda")
+            gamma, lam = sync_gains.Gamma, sync_gains.Lambda
             coupled = error + gamma * sync
             ref_rate = q_d_dot - gamma * error_rate - lam * coupled
             sliding = q_dot - ref_rate
-            sync_rate = p("sync_gain") * (q_d_ddot - jac_rate @ rate_d - jac @ accel_d)
+            sync_rate = sync_gains.K_C * (q_d_ddot - jac_rate @ rate_d - jac @ accel_d)
             ref_accel = q_d_ddot - lam * (error_rate + gamma * sync_rate)
             regressor = model.regressor(jac, jac_rate, mass_basis, bias_basis, ref_rate, ref_accel)
-            force = regressor @ self.theta_hat - p("gain_a") * sliding - p("gain_b") * coupled
-        ratio = params[lay.P_RATIO]
-        torque = np.clip(force / ratio, -p("torque_limit"), p("torque_limit"))
+            force = regressor @ self.theta_hat - sync_gains.K_r * sliding - sync_gains.K_e * coupled
+        ratio = params.transmission_ratio
+        torque = np.clip(force / ratio, -params.torque_limit, params.torque_limit)
         force = torque * ratio
-        if kind != lay.KIND_PD and int(params[lay.P_ESTIMATOR]) != lay.ESTIMATOR_NONE:
+        if params.law != ControlLaw.PD and params.estimator.mode != EstimatorMode.NONE:
             self._estimate(pose_rate, jac, jac_rate, mass_basis, bias_basis, regressor, sliding)
         self.applied_force = force
         return torque
 
     def _estimate(self, pose_rate, jac, jac_rate, mass_basis, bias_basis, regressor, sliding):
-        p, params = self.block, self.params
-        dt, rate_f = params[lay.P_DT], params[lay.P_FILTER_RATE]
-        mode = int(params[lay.P_ESTIMATOR])
+        estimator = self.params.estimator
+        dt, rate_f = self.params.period, estimator.filter_rate
+        mode = estimator.mode
         jac_inv_t = np.linalg.inv(jac).T
         momentum = jac_inv_t @ (mass_basis @ pose_rate).T
         coriolis = (
@@ -206,13 +205,13 @@ class NumpyController:
         self.previous = current
         self.filtered_force = alpha * self.filtered_force + (1 - alpha) * self.applied_force
         prediction = rate_f * (current[0] - self.filtered[0]) - self.filtered[1] + self.filtered[2]
-        if mode == lay.ESTIMATOR_COMPOSITE:
+        if mode == EstimatorMode.COMPOSITE:
             error = prediction @ self.theta_hat - self.filtered_force
-        elif mode == lay.ESTIMATOR_ORACLE:
-            error = prediction @ (self.theta_hat - p("theta_true"))
+        elif mode == EstimatorMode.ORACLE:
+            error = prediction @ (self.theta_hat - estimator.theta_true)
         else:
             error = np.zeros(3)
-        if mode in (lay.ESTIMATOR_COMPOSITE, lay.ESTIMATOR_ORACLE):
+        if mode in (EstimatorMode.COMPOSITE, EstimatorMode.ORACLE):
             for _ in range(2):
                 product = self.gain @ self.norm_vector
                 size = np.linalg.norm(product)
@@ -220,25 +219,25 @@ class NumpyController:
                     break
                 self.norm_vector = product / size
             norm = self.norm_vector @ self.gain @ self.norm_vector
-            forgetting = params[lay.P_FORGETTING] * (1 - norm / params[lay.P_GAIN_BOUND])
+            forgetting = estimator.forgetting * (1 - norm / estimator.gain_bound)
             keep = 1 - forgetting * dt
             pw = self.gain @ prediction.T
             inner = prediction @ pw + (keep / dt) * np.eye(3)
             self.gain = (self.gain - pw @ np.linalg.solve(inner, pw.T)) / keep
             self.gain = 0.5 * (self.gain + self.gain.T)
         drive = regressor.T @ sliding + prediction.T @ error
-        self.theta_hat = self.theta_hat - dt * (self.gain @ drive) * p("estimate_mask")
+        self.theta_hat = self.theta_hat - dt * (self.gain @ drive) * estimator.estimated
 
 
 def numpy_closed_loop(robot, params, theta_true, references, substeps):
     """The fixed-step closed loop (exact sensors) in plain numpy; returns the torques (n, 3)."""
     model = NumpyModel(robot)
     controller = NumpyController(robot, params, references[0, :3])
-    dt = params[lay.P_DT]
+    dt = params.period
     h = dt / substeps
     state = np.concatenate([references[0, :3], references[0, 3:6]])
     torques = np.empty((references.shape[0], 3))
-    ratio = params[lay.P_RATIO]
+    ratio = params.transmission_ratio
     for k, reference in enumerate(references):
         q, _ = model.inverse_kinematics(state[:3])
         _, jac, _, _, _ = model.terms(state[:3], np.zeros(3))

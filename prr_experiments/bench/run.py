@@ -32,12 +32,13 @@ from prr_experiments import trajectories as tr
 from prr_experiments._jit import jit
 from prr_experiments.bench.reference import NumpyController, NumpyModel, numpy_closed_loop
 from prr_experiments.control import as_controller
-from prr_experiments.control import layout as lay
-from prr_experiments.control.core import controller_step
+from prr_experiments.control.records import ReferenceSample, new_signals
+from prr_experiments.control.step import controller_step
 from prr_experiments.robot import PRRRobot
-from prr_experiments.robot.dynamics import new_state_buffers, plant_derivative_into
+from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
 from prr_experiments.sim import SimSettings, simulate
-from prr_experiments.sim.simulate import reference_samples, sample_times
+from prr_experiments.sim.records import References
+from prr_experiments.sim.setup import reference_samples, sample_times
 
 TARGETS = {
     "plant_derivative_us": 1.0,
@@ -48,18 +49,20 @@ TARGETS = {
 
 
 @jit
-def _repeat_plant(count, geom, length, theta, state, force, buffers, scratch, out):
+def _repeat_plant(count, geometry, theta, state, force, terms, scratch, out):
     for _ in range(count):
-        plant_derivative_into(geom, length, theta, state, force, buffers, scratch, out)
+        plant_derivative_into(geometry, theta, state, force, terms, scratch, out)
     return out[3]
 
 
 @jit
-def _repeat_controller(count, geom, length, params, state, references, q, q_dot, out):
-    n = references.shape[0]
+def _repeat_controller(count, params, state, references, q, q_dot, signals):
+    n = references.pose.shape[0]
     for k in range(count):
-        controller_step(geom, length, params, state, references[k % n], q[k % n], q_dot[k % n], out)
-    return out[0]
+        j = k % n
+        reference = ReferenceSample(references.pose[j], references.rate[j], references.accel[j])
+        controller_step(params, state, reference, q[j], q_dot[j], signals)
+    return signals.torque[0]
 
 
 def _best(function, repeat=5):
@@ -87,8 +90,8 @@ def bench_plant(robot) -> dict:
     theta = robot.parameters.with_payload(1.0).theta()
     state = np.array([0.01, 0.005, 0.6, 1.0, 0.5, 40.0])
     force = np.array([3000.0, -2000.0, 1000.0])
-    buffers, scratch, out = new_state_buffers(), np.empty((4, 3, 3)), np.empty(6)
-    args = (robot.packed_geometry, robot.link_length, theta, state, force, buffers, scratch, out)
+    terms, scratch, out = new_state_terms(), np.empty((4, 3, 3)), np.empty(6)
+    args = (robot.geometry_record, theta, state, force, terms, scratch, out)
     _repeat_plant(10, *args)
     count = 200_000
     compiled = _best(lambda: _repeat_plant(count, *args)) / count
@@ -112,23 +115,27 @@ def bench_controller(robot, trajectory, controller_factory) -> dict:
     q = np.ascontiguousarray(result.q_measured)
     q_dot = np.ascontiguousarray(result.q_dot_measured)
     controller = controller_factory()
-    controller.reset(references[0, :3])
-    out = np.zeros(lay.OUTPUT_SIZE)
-    args = (
-        robot.packed_geometry,
-        robot.link_length,
+    records = References(
+        np.ascontiguousarray(references[:, :3]),
+        np.ascontiguousarray(references[:, 3:6]),
+        np.ascontiguousarray(references[:, 6:]),
+    )
+    signals = new_signals()
+    _repeat_controller(
+        10,
         controller.params,
-        controller.state,
-        references,
+        controller.initial_state(references[0, :3]),
+        records,
         q,
         q_dot,
-        out,
+        signals,
     )
-    _repeat_controller(10, *args)
 
     def compiled_run():
-        controller.reset(references[0, :3])
-        _repeat_controller(references.shape[0], *args)
+        state = controller.initial_state(references[0, :3])
+        _repeat_controller(
+            references.shape[0], controller.params, state, records, q, q_dot, signals
+        )
 
     compiled = _best(compiled_run) / references.shape[0]
 

@@ -22,7 +22,7 @@ from prr_experiments.control import (
     pd_controller,
 )
 from prr_experiments.robot import PRRRobot, RobotGeometry, RobotParameters
-from prr_experiments.sim import PayloadSettings, SensorSettings, SimSettings
+from prr_experiments.sim import PayloadSettings, RunSetup, SensorSettings, SimSettings
 
 CONTROLLERS = ("as", "adaptive", "pd")
 TRAJECTORY_KINDS = ("paper", "paper_eq25_literal", "point_to_point", "circle", "multisine")
@@ -214,8 +214,8 @@ def build_controller(
         "Gamma": "controller.Gamma",
         "Lambda": "controller.Lambda",
         "K_C": "controller.K_C",
-        "position_gain": "controller.K_p",
-        "velocity_gain": "controller.K_d",
+        "K_p": "controller.K_p",
+        "K_d": "controller.K_d",
         "control_rate": "sim.control_rate",
         "torque_limit": "sim.torque_limit",
         "variant": "controller.variant",
@@ -227,18 +227,18 @@ def build_controller(
             return pd_controller(
                 model,
                 control_rate,
-                position_gain=controller.K_p,
-                velocity_gain=controller.K_d,
+                K_p=controller.K_p,
+                K_d=controller.K_d,
                 feedforward=controller.feedforward,
                 torque_limit=torque_limit,
             )
         estimator = build_estimator(cfg.estimator)
         common = dict(
             control_rate=control_rate,
-            sliding_gain=controller.K_r,
-            coupled_gain=controller.K_e,
-            error_gain=controller.Lambda,
-            sync_gain=controller.K_C,
+            K_r=controller.K_r,
+            K_e=controller.K_e,
+            Lambda=controller.Lambda,
+            K_C=controller.K_C,
             estimator=estimator,
             references=references,
             true_theta=true_theta if estimator.is_oracle else None,
@@ -254,7 +254,7 @@ def build_controller(
                 f"controller.Gamma = {controller.Gamma!r} is not allowed for controller 'as': "
                 "it must be > 0 (Gamma = 0 is controller=adaptive)"
             )
-        return as_controller(model, sync_weight=controller.Gamma, **common)
+        return as_controller(model, Gamma=controller.Gamma, **common)
     except ConfigError:
         raise
     except ValueError as error:
@@ -273,3 +273,4 @@ class BuiltExperiment:
     controller: Controller
     settings: SimSettings
     payload: PayloadSettings
+    setup: RunSetup

@@ -1,55 +1,73 @@
-"""Controllers with one interface: ``reset()``, then ``step(t, reference, q, q_dot)`` per sample.
+"""Controllers with one interface: ``initial_state(home_pose)``, then
+``step(state, reference, q, q_dot)`` per sample.
 
-Each controller owns a model of the robot (its geometry and *nominal* parameters: it never sees
-the plant's true ones), its settings and its state, and calls the compiled
-:func:`~prr_experiments.control.core.controller_step`. The same object could drive a real
-robot's loop: nothing in it refers to the simulator.
+A :class:`Controller` is immutable: it holds its model of the robot (geometry and *nominal*
+parameters: it never sees the plant's true ones) and its settings, as compiled
+:class:`~prr_experiments.control.records.ControllerParams`. What changes during a run lives in
+a :class:`~prr_experiments.control.records.ControllerState` that each run gets fresh from
+:meth:`Controller.initial_state` (the System/Context split of Drake), so one controller object
+can run any number of times, in any order, with the same results. The same object could drive
+a real robot's loop: nothing in it refers to the simulator.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from prr_experiments._jit import jit
-from prr_experiments.control import core
-from prr_experiments.control import layout as lay
+from prr_experiments.control.records import (
+    AccelerationEstimate,
+    ControlLaw,
+    ControllerParams,
+    ControllerState,
+    ControlSignals,
+    ControlStatus,
+    EstimatorMode,
+    EstimatorParams,
+    EstimatorState,
+    PDGains,
+    ReferenceSample,
+    SyncGains,
+    new_signals,
+)
+from prr_experiments.control.step import controller_step
 from prr_experiments.robot import PARAMETER_NAMES, PRRRobot
-from prr_experiments.robot.dynamics import new_state_buffers, regressor_into, state_terms_into
+from prr_experiments.robot.dynamics import new_state_terms, regressor_into, state_terms_into
+from prr_experiments.robot.geometry import N_PARAMETERS
 
-ESTIMATOR_MODES = {
-    "none": lay.ESTIMATOR_NONE,
-    "gradient": lay.ESTIMATOR_GRADIENT,
-    "composite": lay.ESTIMATOR_COMPOSITE,
-    "oracle": lay.ESTIMATOR_ORACLE,
-}
-
-VARIANTS = {"printed": lay.VARIANT_PRINTED, "lyapunov": lay.VARIANT_LYAPUNOV}
-ACCEL_ESTIMATES = {
-    "desired": lay.ACCEL_DESIRED,
-    "filtered_difference": lay.ACCEL_FILTERED_DIFFERENCE,
-}
+ESTIMATOR_MODES = {mode.name.lower(): mode for mode in EstimatorMode}
+VARIANTS = ("printed", "lyapunov")
+ACCEL_ESTIMATES = {estimate.name.lower(): estimate for estimate in AccelerationEstimate}
 
 CONTROL_STATUS_TEXT = {
-    lay.CONTROL_OK: "ok",
-    lay.CONTROL_FK_FAILED: "the controller's forward kinematics did not converge",
-    lay.CONTROL_REFERENCE_UNREACHABLE: "the reference pose is unreachable",
-    lay.CONTROL_SINGULAR: "J_P is singular at the controller's pose estimate",
+    ControlStatus.OK: "ok",
+    ControlStatus.FK_FAILED: "the controller's forward kinematics did not converge",
+    ControlStatus.REFERENCE_UNREACHABLE: "the reference pose is unreachable",
+    ControlStatus.SINGULAR: "J_P is singular at the controller's pose estimate",
 }
+
+#: Newton tolerance of the controller's forward kinematics (m).
+FK_TOLERANCE = 1e-12
 
 
 def _diagonal(name: str, value, positive: bool = True) -> np.ndarray:
     """A diagonal gain given as a scalar or three values, checked."""
-    array = np.broadcast_to(np.asarray(value, dtype=float), (3,)).copy()
+    array = np.asarray(value, dtype=float)
+    if array.ndim > 1 or array.size not in (1, 3):
+        raise ValueError(
+            f"{name} = {array.tolist()} is not allowed: a number or three numbers (one per leg)"
+        )
+    array = np.broadcast_to(array, (3,)).copy()
     if not np.all(np.isfinite(array)) or (
         np.any(array <= 0.0) if positive else np.any(array < 0.0)
     ):
         allowed = "> 0" if positive else ">= 0"
         raise ValueError(
-            f"{name} = {np.asarray(value).tolist()} is not allowed: each entry {allowed}"
+            f"{name} = {np.asarray(value).tolist()} is not allowed: each entry finite and {allowed}"
         )
     return array
 
@@ -129,21 +147,21 @@ class EstimatorSettings:
 
 
 @jit
-def _regressor_square_sums(geom, link_length, references):
+def _regressor_square_sums(geometry, references):
     """Sum over samples and rows of ``Y(q_d, q_d_dot, q_d_dot, q_d_ddot)**2``, per column."""
-    buffers = new_state_buffers()
+    terms = new_state_terms()
     regressor = np.empty((3, 6))
     sums = np.zeros(6)
     for k in range(references.shape[0]):
         pose = references[k, 0:3]
         rate = references[k, 3:6]
-        status, _, _ = state_terms_into(geom, link_length, pose, rate, buffers)
+        status, _, _ = state_terms_into(geometry, pose, rate, terms)
         if status != 0:
             continue
-        jac = buffers[1]
+        jac = terms.jacobian
         q_dot = jac @ rate
-        q_ddot = jac @ references[k, 6:9] + buffers[2] @ rate
-        regressor_into(buffers, q_dot, q_ddot, regressor)
+        q_ddot = jac @ references[k, 6:9] + terms.jacobian_rate @ rate
+        regressor_into(terms, q_dot, q_ddot, regressor)
         for c in range(6):
             for r in range(3):
                 sums[c] += regressor[r, c] ** 2
@@ -158,92 +176,131 @@ def regressor_column_rms(model: PRRRobot, references: np.ndarray) -> np.ndarray:
     along get 1 (their parameter is then not excited; ``P(0)`` stays finite).
     """
     references = np.ascontiguousarray(references, dtype=float)
-    sums = _regressor_square_sums(model.packed_geometry, model.link_length, references)
+    sums = _regressor_square_sums(model.geometry_record, references)
     rms = np.sqrt(sums / (3 * len(references)))
     return np.where(rms > 0, rms, 1.0)
 
 
-@dataclass
+@dataclass(frozen=True)
 class Controller:
     """A sampled-data controller of the P-R-R robot (``kind`` is ``"pd"``, ``"as"`` or
-    ``"adaptive"``).
+    ``"adaptive"``), immutable.
 
     Build one with :func:`pd_controller`, :func:`as_controller` or :func:`adaptive_controller`.
-    ``step`` returns the motor torques (N*m) to hold until the next sample; ``last_output``
-    holds that sample's diagnostic signals (layout ``OUTPUT_BLOCKS``).
+    A run starts with ``state = controller.initial_state(home_pose)``; each sample calls
+    ``controller.step(state, reference, q, q_dot)``, which updates ``state`` and returns that
+    sample's :class:`~prr_experiments.control.records.ControlSignals` (``.torque``: the motor
+    torques (N*m) to hold until the next sample).
     """
 
     kind: str
     model: PRRRobot
-    params: np.ndarray
+    params: ControllerParams
     estimator: EstimatorSettings | None = None
-    state: np.ndarray = field(default_factory=lambda: np.zeros(lay.STATE_SIZE))
-    last_output: np.ndarray = field(default_factory=lambda: np.zeros(lay.OUTPUT_SIZE))
 
     @property
     def control_period(self) -> float:
-        return float(self.params[lay.P_DT])
+        return float(self.params.period)
 
     @property
     def is_oracle(self) -> bool:
         return self.estimator is not None and self.estimator.is_oracle
 
-    def reset(self, home_pose) -> None:
-        """Start a run: nominal estimates, ``P(0)``, filters at rest; FK starts at ``home_pose``."""
-        self.state[lay.S_POSE : lay.S_POSE + 3] = np.asarray(home_pose, dtype=float)
-        core.reset_state(self.params, self.state)
+    def initial_state(self, home_pose) -> ControllerState:
+        """A fresh state: ``theta_hat`` nominal, ``P = P(0)``, filters at rest, and the forward
+        kinematics warm start at ``home_pose`` (a real controller knows its homing pose)."""
+        estimator = self.params.estimator
+        return ControllerState(
+            samples=np.zeros(1, dtype=np.int64),
+            pose_estimate=np.array(home_pose, dtype=float).reshape(3),
+            applied_force=np.zeros(3),
+            sync_integral=np.zeros(3),
+            previous_q_dot=np.zeros(3),
+            acceleration_estimate=np.zeros(3),
+            estimator=EstimatorState(
+                theta_hat=self.params.theta_nominal.copy(),
+                gain=np.diag(estimator.initial_gain * estimator.estimated),
+                norm_vector=np.full(N_PARAMETERS, 1.0 / math.sqrt(N_PARAMETERS)),
+                filtered_momentum=np.zeros((3, N_PARAMETERS)),
+                filtered_transpose=np.zeros((3, N_PARAMETERS)),
+                filtered_friction=np.zeros((3, N_PARAMETERS)),
+                previous_momentum=np.zeros((3, N_PARAMETERS)),
+                previous_transpose=np.zeros((3, N_PARAMETERS)),
+                previous_friction=np.zeros((3, N_PARAMETERS)),
+                filtered_force=np.zeros(3),
+            ),
+        )
 
-    def step(self, t: float, reference, q, q_dot) -> np.ndarray:
-        """Torques (N*m) for the sample at time ``t`` (s) from the reference and measurements.
+    def step(self, state: ControllerState, reference, q, q_dot) -> ControlSignals:
+        """One sample: updates ``state`` and returns this sample's signals.
 
-        The control laws are time-invariant, so ``t`` only labels the sample.
+        Parameters
+        ----------
+        state : ControllerState
+            From :meth:`initial_state`, carried from sample to sample.
+        reference : array_like, shape (9,)
+            ``X_d, X_d_dot, X_d_ddot`` at this sample (m, rad and their rates).
+        q, q_dot : array_like, shape (3,)
+            Measured slider positions (m) and velocities (m/s).
+
+        Raises
+        ------
+        RuntimeError
+            The step could not be computed (forward kinematics failed, singular ``J_P``,
+            unreachable reference).
         """
-        status = core.controller_step(
-            self.model.packed_geometry,
-            self.model.link_length,
+        reference = np.asarray(reference, dtype=float)
+        sample = ReferenceSample(
+            np.ascontiguousarray(reference[0:3]),
+            np.ascontiguousarray(reference[3:6]),
+            np.ascontiguousarray(reference[6:9]),
+        )
+        signals = new_signals()
+        status = controller_step(
             self.params,
-            self.state,
-            np.ascontiguousarray(reference, dtype=float),
+            state,
+            sample,
             np.ascontiguousarray(q, dtype=float),
             np.ascontiguousarray(q_dot, dtype=float),
-            self.last_output,
+            signals,
         )
-        if status != lay.CONTROL_OK:
-            raise RuntimeError(
-                f"controller step at t = {t:.6g} s failed: {CONTROL_STATUS_TEXT[status]}"
-            )
-        return self.last_output[lay.OUTPUT_BLOCKS["torque"]].copy()
-
-    @property
-    def theta_hat(self) -> np.ndarray:
-        return self.state[lay.STATE_BLOCKS["theta_hat"]].copy()
-
-    @property
-    def gain_matrix(self) -> np.ndarray:
-        return self.state[lay.STATE_BLOCKS["gain_matrix"]].reshape(6, 6).copy()
+        if status != ControlStatus.OK:
+            raise RuntimeError(f"controller step failed: {CONTROL_STATUS_TEXT[status]}")
+        return signals
 
 
-def _base_params(model: PRRRobot, control_rate: float, torque_limit) -> np.ndarray:
+def _limits(torque_limit) -> np.ndarray:
+    if torque_limit is None:
+        return np.full(3, np.inf)
+    return _diagonal("torque_limit", torque_limit)
+
+
+def _control_period(control_rate: float) -> float:
     if not (math.isfinite(control_rate) and control_rate > 0):
         raise ValueError(f"control_rate = {control_rate!r} is not allowed: it must be > 0 (Hz)")
-    params = np.zeros(lay.PARAM_SIZE)
-    params[lay.P_DT] = 1.0 / control_rate
-    params[lay.P_RATIO] = model.parameters.transmission_ratio
-    params[lay.PARAM_BLOCKS["torque_limit"]] = (
-        np.inf if torque_limit is None else _diagonal("torque_limit", torque_limit)
+    return 1.0 / control_rate
+
+
+def _unused_pd() -> PDGains:
+    return PDGains(np.zeros(3), np.zeros(3), False)
+
+
+def _unused_sync() -> SyncGains:
+    # eps is still logged under PD: with K_C = 1 it is the synchronization error's definition.
+    return SyncGains(np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.ones(3), 0, 1.0)
+
+
+def _unused_estimator() -> EstimatorParams:
+    return EstimatorParams(
+        int(EstimatorMode.NONE), np.zeros(6), np.zeros(6), 1.0, 0.0, 1.0, np.full(6, np.nan)
     )
-    params[lay.PARAM_BLOCKS["theta_nominal"]] = model.theta
-    params[lay.PARAM_BLOCKS["theta_true"]] = np.nan
-    params[lay.P_FK_TOLERANCE] = 1e-12
-    params[lay.PARAM_BLOCKS["sync_gain"]] = 1.0
-    return params
 
 
 def pd_controller(
     model: PRRRobot,
     control_rate: float = 10_000.0,
-    position_gain=2.0e5,
-    velocity_gain=2.0e3,
+    K_p=2.0e5,
+    K_d=2.0e3,
     feedforward: bool = True,
     torque_limit=None,
 ) -> Controller:
@@ -253,38 +310,47 @@ def pd_controller(
     a natural frequency of 95 rad/s (15 Hz) with damping ratio 0.48: stable on the paper's move
     at 2.5-40 kHz (see ``docs/controllers.md``). They are ours, not the paper's.
     """
-    params = _base_params(model, control_rate, torque_limit)
-    params[lay.P_KIND] = lay.KIND_PD
-    params[lay.PARAM_BLOCKS["gain_a"]] = _diagonal("position_gain", position_gain)
-    params[lay.PARAM_BLOCKS["gain_b"]] = _diagonal("velocity_gain", velocity_gain)
-    params[lay.P_FEEDFORWARD] = 1.0 if feedforward else 0.0
+    params = ControllerParams(
+        law=int(ControlLaw.PD),
+        period=_control_period(control_rate),
+        transmission_ratio=float(model.parameters.transmission_ratio),
+        torque_limit=_limits(torque_limit),
+        fk_tolerance=FK_TOLERANCE,
+        geometry=model.geometry_record,
+        theta_nominal=model.theta,
+        pd=PDGains(_diagonal("K_p", K_p), _diagonal("K_d", K_d), bool(feedforward)),
+        sync=_unused_sync(),
+        estimator=_unused_estimator(),
+    )
     return Controller("pd", model, params)
 
 
 def as_controller(
     model: PRRRobot,
     control_rate: float = 10_000.0,
-    sliding_gain=18.0,
-    coupled_gain=50.4,
-    sync_weight=1.03,
-    error_gain=0.04,
-    sync_gain=1.0,
+    K_r=18.0,
+    K_e=50.4,
+    Gamma=1.03,
+    Lambda=0.04,
+    K_C=1.0,
     estimator: EstimatorSettings | None = None,
     references: np.ndarray | None = None,
     true_theta: np.ndarray | None = None,
     torque_limit=None,
-    kind: str = "as",
     variant: str = "printed",
     accel_estimate: str = "desired",
     accel_filter_rate: float = 10_000.0,
+    kind: str = "as",
 ) -> Controller:
     """Adaptive synchronization control, paper eqs. 8-18, with the SPEC 5.2 resolutions.
 
     Parameters
     ----------
-    sliding_gain, coupled_gain, sync_weight, error_gain, sync_gain
-        ``K_r``, ``K_e``, ``Gamma``, ``Lambda``, ``K_C`` (diagonal; scalars or 3 values). Defaults
-        are the paper's (``K_C`` is not given: identity).
+    K_r, K_e, Gamma, Lambda, K_C
+        The paper's gains (diagonal; scalars or 3 values): ``K_r`` (N s/m) on the sliding
+        variable, ``K_e`` (N/m) on the coupled error, ``Gamma`` (s) the weight of the
+        synchronization error, ``Lambda`` (1/s), ``K_C`` the coupling gain. Defaults are the
+        paper's (``K_C`` is not given: identity).
     estimator : EstimatorSettings, optional
         Default: composite BGF with :class:`EstimatorSettings` defaults.
     references : ndarray, shape (n, 9), optional
@@ -300,6 +366,8 @@ def as_controller(
         The joint acceleration in ``u_dot`` (printed variant): ``desired`` uses ``q_d_ddot``
         (default); ``filtered_difference`` a backward difference of the measured velocity
         filtered at ``accel_filter_rate`` (rad/s). Stability limits: ``docs/controllers.md``.
+    kind : str
+        The label of the controller in outputs (``adaptive_controller`` passes ``"adaptive"``).
     """
     if accel_estimate not in ACCEL_ESTIMATES:
         raise ValueError(
@@ -307,26 +375,14 @@ def as_controller(
         )
     if not (math.isfinite(accel_filter_rate) and accel_filter_rate > 0):
         raise ValueError(
-            f"accel_filter_rate = {accel_filter_rate!r} is not allowed: it must be > 0"
+            f"accel_filter_rate = {accel_filter_rate!r} is not allowed: it must be > 0 (rad/s)"
         )
     if variant not in VARIANTS:
         raise ValueError(f"variant = {variant!r} is not allowed; allowed: {list(VARIANTS)}")
     estimator = EstimatorSettings() if estimator is None else estimator
-    params = _base_params(model, control_rate, torque_limit)
-    params[lay.P_KIND] = lay.KIND_SYNC_ADAPTIVE
-    params[lay.P_VARIANT] = VARIANTS[variant]
-    params[lay.P_ACCEL_ESTIMATE] = ACCEL_ESTIMATES[accel_estimate]
-    params[lay.P_ACCEL_FILTER_RATE] = accel_filter_rate
-    params[lay.PARAM_BLOCKS["gain_a"]] = _diagonal("K_r", sliding_gain)
-    params[lay.PARAM_BLOCKS["gain_b"]] = _diagonal("K_e", coupled_gain)
-    params[lay.PARAM_BLOCKS["gamma"]] = _diagonal("Gamma", sync_weight, positive=False)
-    params[lay.PARAM_BLOCKS["lambda"]] = _diagonal("Lambda", error_gain)
-    params[lay.PARAM_BLOCKS["sync_gain"]] = _diagonal("K_C", sync_gain)
-    params[lay.P_ESTIMATOR] = ESTIMATOR_MODES[estimator.mode]
-    params[lay.P_FILTER_RATE] = estimator.filter_rate
-    params[lay.P_FORGETTING] = estimator.forgetting
     mask = estimator.mask()
-    params[lay.PARAM_BLOCKS["estimate_mask"]] = mask
+    initial = np.zeros(N_PARAMETERS)
+    gain_bound = 1.0
     if estimator.mode != "none":
         if estimator.initial_gain is not None:
             initial = np.asarray(estimator.initial_gain, dtype=float)
@@ -337,14 +393,43 @@ def as_controller(
                 "as_controller needs `references` (to scale P(0)) or estimator.initial_gain"
             )
         initial = initial * mask
-        params[lay.PARAM_BLOCKS["p_initial"]] = initial
-        params[lay.P_GAIN_BOUND] = estimator.gain_bound_ratio * max(float(np.max(initial)), 1e-300)
+        gain_bound = estimator.gain_bound_ratio * max(float(np.max(initial)), 1e-300)
+    theta_true = np.full(N_PARAMETERS, np.nan)
     if estimator.is_oracle:
         if true_theta is None:
             raise ValueError(
                 "estimator.mode = 'oracle' needs the plant's true_theta (simulation only)"
             )
-        params[lay.PARAM_BLOCKS["theta_true"]] = np.asarray(true_theta, dtype=float)
+        theta_true = np.array(true_theta, dtype=float).reshape(N_PARAMETERS)
+    law = ControlLaw.AS_LYAPUNOV if variant == "lyapunov" else ControlLaw.AS_PRINTED
+    params = ControllerParams(
+        law=int(law),
+        period=_control_period(control_rate),
+        transmission_ratio=float(model.parameters.transmission_ratio),
+        torque_limit=_limits(torque_limit),
+        fk_tolerance=FK_TOLERANCE,
+        geometry=model.geometry_record,
+        theta_nominal=model.theta,
+        pd=_unused_pd(),
+        sync=SyncGains(
+            K_r=_diagonal("K_r", K_r),
+            K_e=_diagonal("K_e", K_e),
+            Gamma=_diagonal("Gamma", Gamma, positive=False),
+            Lambda=_diagonal("Lambda", Lambda),
+            K_C=_diagonal("K_C", K_C),
+            acceleration_estimate=int(ACCEL_ESTIMATES[accel_estimate]),
+            acceleration_filter_rate=float(accel_filter_rate),
+        ),
+        estimator=EstimatorParams(
+            mode=int(ESTIMATOR_MODES[estimator.mode]),
+            estimated=mask,
+            initial_gain=initial,
+            filter_rate=float(estimator.filter_rate),
+            forgetting=float(estimator.forgetting),
+            gain_bound=float(gain_bound),
+            theta_true=theta_true,
+        ),
+    )
     return Controller(kind, model, params, estimator)
 
 
@@ -354,6 +439,6 @@ def adaptive_controller(model: PRRRobot, **kwargs) -> Controller:
     The only difference from :func:`as_controller` is ``e* = e``, which keeps the comparison
     clean (SPEC 5.2).
     """
-    if "sync_weight" in kwargs:
+    if "Gamma" in kwargs:
         raise TypeError("adaptive_controller has Gamma = 0 by definition; use as_controller")
-    return as_controller(model, sync_weight=0.0, kind="adaptive", **kwargs)
+    return as_controller(model, Gamma=0.0, kind="adaptive", **kwargs)

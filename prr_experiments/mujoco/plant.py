@@ -5,19 +5,19 @@ One MuJoCo step per control period with MuJoCo's RK4 (Euler and implicitfast lag
 time constant of two steps, ``solimp`` 0.9999. The controller measures MuJoCo's own slider
 joint state (through the same sensor model); our kinematics only check the run's health
 (workspace, singularities). The largest loop-closure residual is reported as a health
-metric. The loop itself is :func:`prr_experiments.sim.reference.run_stepped_loop`, shared with
+metric. The loop itself is :func:`prr_experiments.sim.plants.run_stepped_loop`, shared with
 the scipy reference plant.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
-from prr_experiments.control.layout import (
-    O_TORQUE,
-)
 from prr_experiments.mujoco.mjcf import build_mjcf, joint_state
 from prr_experiments.robot import PRRRobot
+from prr_experiments.sim.records import PayloadSchedule
 
 try:
     import mujoco
@@ -31,17 +31,35 @@ TIME_CONSTANT_STEPS = 2.0
 
 
 class MujocoPlant:
-    """A MuJoCo model of ``robot`` stepping once per control period."""
+    """A MuJoCo model of ``robot`` stepping once per control period (a
+    :class:`~prr_experiments.sim.plants.Plant`).
 
-    def __init__(self, robot: PRRRobot, period: float, payload_mass=0.0, payload_inertia=0.0):
+    Parameters
+    ----------
+    robot : PRRRobot
+        Geometry and parameters; the platform's mass and inertia come from ``payload``.
+    payload : PayloadSchedule
+        The true parameters over the run: the platform's mass and inertia are
+        ``theta[0]`` and ``theta[1]`` (payload included), changed at ``step_index``.
+    initial_state : array_like, shape (6,)
+        ``(X, X_dot)`` at the first sample.
+    period : float
+        Control period (s), MuJoCo's time step.
+    """
+
+    def __init__(self, robot: PRRRobot, payload: PayloadSchedule, initial_state, period: float):
         self.robot = robot
-        xml = build_mjcf(
+        self.payload = payload
+        self.ratio = robot.parameters.transmission_ratio
+        loaded = replace(
             robot,
-            payload_mass,
-            payload_inertia,
-            timestep=period,
-            solref=(TIME_CONSTANT_STEPS * period, 1.0),
+            parameters=replace(
+                robot.parameters,
+                platform_mass=float(payload.theta_before[0]),
+                platform_inertia=float(payload.theta_before[1]),
+            ),
         )
+        xml = build_mjcf(loaded, timestep=period, solref=(TIME_CONSTANT_STEPS * period, 1.0))
         self.model = mujoco.MjModel.from_xml_string(xml)
         self.data = mujoco.MjData(self.model)
         joint = self.model.joint
@@ -52,6 +70,8 @@ class MujocoPlant:
             [self.model.jnt_dofadr[joint(f"slider{i}").id] for i in (1, 2, 3)]
         )
         self.platform = self.model.body("platform").id
+        self.set_state(initial_state[:3], initial_state[3:])
+        self.residuals = [self.residual()]
 
     def set_state(self, pose, pose_rate) -> None:
         qpos, qvel = joint_state(self.robot, pose, pose_rate)
@@ -72,38 +92,32 @@ class MujocoPlant:
     def platform_state(self) -> np.ndarray:
         return np.concatenate([self.data.qpos[:3], self.data.qvel[:3]])
 
-    def sliders(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.data.qpos[self.slider_qpos].copy(), self.data.qvel[self.slider_dof].copy()
+    def joint_state(self) -> np.ndarray:
+        # The controller measures MuJoCo's own slider joints, not our kinematics.
+        slider_q = self.data.qpos[self.slider_qpos]
+        slider_q_dot = self.data.qvel[self.slider_dof]
+        return np.concatenate([slider_q, slider_q_dot])
 
-    def step(self, torque) -> float:
-        """Hold ``torque`` (N*m) for one period; returns the largest loop residual (m)."""
-        self.data.ctrl[:] = torque
+    def advance(self, k: int, force: np.ndarray) -> bool:
+        """Hold slider forces ``force`` (N) for one period (MuJoCo's ``ctrl`` is the motor
+        torque, ``force / (2 pi / l)``); records the largest loop residual."""
+        if k == self.payload.step_index and self.payload.step_index > 0:
+            self.set_platform(self.payload.theta_after[0], self.payload.theta_after[1])
+        self.data.ctrl[:] = np.asarray(force) / self.ratio
         mujoco.mj_step(self.model, self.data)
-        return self.residual()
+        self.residuals.append(self.residual())
+        return True
 
     def residual(self) -> float:
+        """Largest loop-closure constraint violation now (m)."""
         count = self.data.nefc
         return float(np.max(np.abs(self.data.efc_pos[:count]))) if count else 0.0
 
-
-class SteppedMujocoPlant(MujocoPlant):
-    """:class:`MujocoPlant` with the interface of
-    :func:`prr_experiments.sim.reference.run_stepped_loop` and a payload step."""
-
-    def __init__(self, robot, period, theta_before, theta_after, step_index, initial_state):
-        super().__init__(
-            robot, period, theta_before[0] - robot.theta[0], theta_before[1] - robot.theta[1]
-        )
-        self.theta_after, self.step_index = theta_after, step_index
-        self.set_state(initial_state[:3], initial_state[3:])
-        self.residuals = [self.residual()]
-
-    def joint_state(self) -> np.ndarray:
-        # The controller measures MuJoCo's own slider joints, not our kinematics.
-        return np.concatenate(self.sliders())
-
-    def advance(self, k: int, output: np.ndarray) -> bool:
-        if k == self.step_index and self.step_index > 0:
-            self.set_platform(self.theta_after[0], self.theta_after[1])
-        self.residuals.append(self.step(output[O_TORQUE : O_TORQUE + 3]))
-        return True
+    def metadata(self, samples: int) -> dict:
+        """What a run on this plant reports beside the signals."""
+        return {
+            "integrator": "mujoco_rk4",
+            "substeps": 1,
+            "plant": "mujoco",
+            "constraint_residual_max_m": float(np.max(self.residuals[: max(samples, 1)])),
+        }

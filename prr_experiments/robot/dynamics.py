@@ -28,21 +28,24 @@ from prr_experiments.robot.kinematics import (
     inverse_kinematics_into,
     velocity_maps_into,
 )
+from prr_experiments.robot.records import N_INERTIAL, StateTerms
 
-N_INERTIAL = 5
+#: Index of viscous friction ``f_v`` in ``theta``.
 FRICTION_INDEX = 5
-N_PARAMETERS = 6
 
 
 @jit
-def inertia_basis_into(
-    jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mass_basis, bias_basis
-):
-    """Inertia basis ``M^k`` and ``N^k`` (each (5, 3, 3)) from the body velocity maps.
+def inertia_basis_into(terms):
+    """Fill ``terms.mass_basis`` and ``terms.bias_basis`` (``M^k``, ``N^k``, each (5, 3, 3))
+    from the body velocity maps in ``terms``.
 
     ``M^k`` and ``N^k`` are the parts of ``M`` and ``N`` multiplied by ``theta_k``, for the five
     inertial parameters in the order of ``theta``.
     """
+    jac, jac_rate = terms.jacobian, terms.jacobian_rate
+    link_vel, link_vel_rate = terms.link_velocity, terms.link_velocity_rate
+    link_spin, link_spin_rate = terms.link_spin, terms.link_spin_rate
+    mass_basis, bias_basis = terms.mass_basis, terms.bias_basis
     for k in range(N_INERTIAL):
         for r in range(3):
             for c in range(3):
@@ -71,9 +74,9 @@ def inertia_basis_into(
 
 
 @jit
-def new_state_buffers():
-    """Work arrays for :func:`state_terms_into`: q, J, J_dot, V, V_dot, w, w_dot, M^k, N^k."""
-    return (
+def new_state_terms():
+    """Uninitialized :class:`StateTerms` work arrays for :func:`state_terms_into`."""
+    return StateTerms(
         np.empty(3),
         np.empty((3, 3)),
         np.empty((3, 3)),
@@ -87,31 +90,29 @@ def new_state_buffers():
 
 
 @jit
-def state_terms_into(geom, link_length, pose, pose_rate, buffers):
-    """Fill ``buffers`` (from :func:`new_state_buffers`) for the state ``(X, X_dot)``.
+def state_terms_into(geometry, pose, pose_rate, terms):
+    """Fill ``terms`` (a :class:`StateTerms`, from :func:`new_state_terms`) for ``(X, X_dot)``.
 
     Returns ``(status, leg, min_delta_ratio)``: ``status`` is ``STATUS_OK`` or the inverse
     kinematics' failure with its ``leg``; ``min_delta_ratio`` is ``delta_i / L`` of the leg
     closest to a type (i) singularity.
     """
-    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
-    status, leg = inverse_kinematics_into(geom, link_length, pose, q)
+    status, leg = inverse_kinematics_into(geometry, pose, terms.q)
     if status != STATUS_OK:
         return status, leg, 0.0
     ratio = velocity_maps_into(
-        geom,
-        link_length,
+        geometry,
         pose,
         pose_rate,
-        q,
-        jac,
-        jac_rate,
-        link_vel,
-        link_vel_rate,
-        link_spin,
-        link_spin_rate,
+        terms.q,
+        terms.jacobian,
+        terms.jacobian_rate,
+        terms.link_velocity,
+        terms.link_velocity_rate,
+        terms.link_spin,
+        terms.link_spin_rate,
     )
-    inertia_basis_into(jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk)
+    inertia_basis_into(terms)
     return STATUS_OK, -1, ratio
 
 
@@ -127,12 +128,14 @@ def combine_basis_into(theta, basis, out):
 
 
 @jit
-def platform_acceleration_into(buffers, theta, pose_rate, force, accel_out, scratch):
-    """Forward dynamics ``X_ddot`` from filled buffers and slider forces ``F_a`` (N).
+def platform_acceleration_into(terms, theta, pose_rate, force, accel_out, scratch):
+    """Forward dynamics ``X_ddot`` from filled terms and slider forces ``F_a`` (N).
 
     ``scratch`` is a (4, 3, 3) work array. Returns ``False`` when ``M`` is singular.
     """
-    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    jac = terms.jacobian
+    mk = terms.mass_basis
+    nk = terms.bias_basis
     mass = scratch[0]
     bias = scratch[1]
     mass_inv = scratch[2]
@@ -160,12 +163,14 @@ def platform_acceleration_into(buffers, theta, pose_rate, force, accel_out, scra
 
 
 @jit
-def slider_force_into(buffers, theta, pose_rate, pose_accel, force_out):
+def slider_force_into(terms, theta, pose_rate, pose_accel, force_out):
     """Inverse dynamics: slider forces ``F_a`` (N) for ``(X, X_dot, X_ddot)``.
 
     ``F_a = J^-T (M X_ddot + N X_dot) + f_v J X_dot``. Returns ``False`` if ``J_P`` is singular.
     """
-    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    jac = terms.jacobian
+    mk = terms.mass_basis
+    nk = terms.bias_basis
     mass = np.empty((3, 3))
     bias = np.empty((3, 3))
     jac_inv = np.empty((3, 3))
@@ -189,9 +194,12 @@ def slider_force_into(buffers, theta, pose_rate, pose_accel, force_out):
 
 
 @jit
-def joint_space_into(buffers, theta, inertia_out, coriolis_out):
-    """Joint-space ``H`` and ``C`` (each (3, 3)) of paper eq. 4 from filled buffers."""
-    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+def joint_space_into(terms, theta, inertia_out, coriolis_out):
+    """Joint-space ``H`` and ``C`` (each (3, 3)) of paper eq. 4 from filled terms."""
+    jac = terms.jacobian
+    jac_rate = terms.jacobian_rate
+    mk = terms.mass_basis
+    nk = terms.bias_basis
     mass = np.empty((3, 3))
     bias = np.empty((3, 3))
     jac_inv = np.empty((3, 3))
@@ -207,14 +215,17 @@ def joint_space_into(buffers, theta, inertia_out, coriolis_out):
 
 
 @jit
-def regressor_into(buffers, ref_rate, ref_accel, regressor_out):
+def regressor_into(terms, ref_rate, ref_accel, regressor_out):
     """Regressor ``Y(q, q_dot, u, u_dot)`` (3, 6) with ``H u_dot + C u + F_v u = Y theta``.
 
-    ``buffers`` hold the state ``(q, q_dot)`` (as ``X, X_dot``); ``ref_rate`` is ``u`` and
+    ``terms`` hold the state ``(q, q_dot)`` (as ``X, X_dot``); ``ref_rate`` is ``u`` and
     ``ref_accel`` is ``u_dot`` (joint space, m/s and m/s^2). Column k of the inertial part is
     ``J^-T (M^k a + N^k v)`` with ``v = J^-1 u`` and ``a = J^-1 (u_dot - J_dot v)``.
     """
-    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    jac = terms.jacobian
+    jac_rate = terms.jacobian_rate
+    mk = terms.mass_basis
+    nk = terms.bias_basis
     jac_inv = np.empty((3, 3))
     if inverse3_into(jac, jac_inv) == 0.0:
         return False
@@ -239,14 +250,17 @@ def regressor_into(buffers, ref_rate, ref_accel, regressor_out):
 
 
 @jit
-def prediction_regressors_into(buffers, pose_rate, momentum_out, transpose_out, friction_out):
+def prediction_regressors_into(terms, pose_rate, momentum_out, transpose_out, friction_out):
     """Acceleration-free regressors of the composite estimator (SPEC 5.3), each (3, 6).
 
     ``H q_dot = Y_H theta`` (``momentum_out``), ``C^T q_dot = Y_T theta`` (``transpose_out``),
     ``F_v q_dot = Y_v theta`` (``friction_out``), so that
     ``H q_ddot + C q_dot + F_v q_dot = d/dt(Y_H theta) - Y_T theta + Y_v theta``.
     """
-    q, jac, jac_rate, link_vel, link_vel_rate, link_spin, link_spin_rate, mk, nk = buffers
+    jac = terms.jacobian
+    jac_rate = terms.jacobian_rate
+    mk = terms.mass_basis
+    nk = terms.bias_basis
     jac_inv = np.empty((3, 3))
     if inverse3_into(jac, jac_inv) == 0.0:
         return False
@@ -279,16 +293,16 @@ def prediction_regressors_into(buffers, pose_rate, momentum_out, transpose_out, 
 
 
 @jit
-def kinetic_energy(buffers, theta, pose_rate):
+def kinetic_energy(terms, theta, pose_rate):
     """Total kinetic energy ``X_dot^T M X_dot / 2`` (J), motor rotors included."""
-    mk = buffers[7]
+    mk = terms.mass_basis
     mass = np.empty((3, 3))
     combine_basis_into(theta, mk, mass)
     return 0.5 * (pose_rate @ (mass @ pose_rate))
 
 
 @jit
-def plant_derivative_into(geom, link_length, theta, state, force, buffers, scratch, out):
+def plant_derivative_into(geometry, theta, state, force, terms, scratch, out):
     """Right-hand side of the plant ``d/dt (X, X_dot) = (X_dot, X_ddot)`` for slider forces.
 
     ``state`` and ``out`` have shape (6,). Returns a kinematics status (``STATUS_OK`` on
@@ -296,11 +310,11 @@ def plant_derivative_into(geom, link_length, theta, state, force, buffers, scrat
     """
     pose = state[:3]
     pose_rate = state[3:]
-    status, _, _ = state_terms_into(geom, link_length, pose, pose_rate, buffers)
+    status, _, _ = state_terms_into(geometry, pose, pose_rate, terms)
     if status != STATUS_OK:
         return status
     accel = out[3:]
-    if not platform_acceleration_into(buffers, theta, pose_rate, force, accel, scratch):
+    if not platform_acceleration_into(terms, theta, pose_rate, force, accel, scratch):
         return STATUS_GUIDE_SINGULAR
     out[0] = pose_rate[0]
     out[1] = pose_rate[1]

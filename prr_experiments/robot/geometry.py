@@ -1,8 +1,7 @@
 """Geometry and inertial parameters of the P-R-R manipulator (SPEC 3.1, 3.3).
 
-Everything here is plain data. :class:`RobotGeometry` packs itself into the float arrays the
-compiled kinematics consume (:meth:`RobotGeometry.packed`), so the numeric core never sees a
-Python object.
+Everything here is plain data. :class:`RobotGeometry` gives the compiled kinematics its
+:class:`~prr_experiments.robot.records.Geometry` record (:meth:`RobotGeometry.record`).
 """
 
 from __future__ import annotations
@@ -12,8 +11,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-#: Column layout of the packed geometry array, shape ``(3, 7)``, one row per leg.
-GUIDE_X, GUIDE_Y, DIR_X, DIR_Y, JOINT_X, JOINT_Y, BRANCH = range(7)
+from prr_experiments.robot.records import Geometry
 
 #: Order of the entries of the parameter vector ``theta`` (SPEC 3.4).
 PARAMETER_NAMES = (
@@ -24,7 +22,6 @@ PARAMETER_NAMES = (
     "slider_effective_mass",
     "viscous_friction",
 )
-PARAMETER_UNITS = ("kg", "kg*m^2", "kg", "kg*m^2", "kg", "kg/s")
 N_PARAMETERS = len(PARAMETER_NAMES)
 
 
@@ -135,14 +132,17 @@ class RobotGeometry:
         """Mean distance of the platform joints from the mass centre (m), a length scale."""
         return float(np.mean(np.linalg.norm(self.platform_joints, axis=1)))
 
-    def packed(self) -> np.ndarray:
-        """The ``(3, 7)`` float array the compiled kinematics take (columns: see module)."""
-        out = np.empty((3, 7))
-        out[:, GUIDE_X : GUIDE_Y + 1] = self.guide_points
-        out[:, DIR_X : DIR_Y + 1] = self.guide_directions
-        out[:, JOINT_X : JOINT_Y + 1] = self.platform_joints
-        out[:, BRANCH] = self.branches
-        return out
+    def record(self) -> Geometry:
+        """The :class:`~prr_experiments.robot.records.Geometry` the compiled core takes."""
+        return Geometry(
+            np.ascontiguousarray(self.guide_points),
+            np.ascontiguousarray(self.guide_directions),
+            np.ascontiguousarray(self.platform_joints),
+            np.ascontiguousarray(self.branches),
+            np.ascontiguousarray(self.stroke_limits),
+            float(self.link_length),
+            self.platform_radius,
+        )
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """Closed-form kinematics of the P-R-R manipulator (SPEC 3.2), compiled with numba.
 
-Every function is a pure function of plain float arrays and scalars, written for numba's
-nopython mode. Notation (per leg i):
+Every function is a pure function of the robot's :class:`~prr_experiments.robot.records.Geometry`
+record and float arrays, written for numba's nopython mode. Notation (per leg i):
 
 * ``c_i = R(phi) b_i``: platform joint relative to the mass centre, fixed frame;
 * ``B_i = P + c_i``; ``A_i = g_i + rho_i u_i``; ``d_i = B_i - A_i`` with ``|d_i| = L``;
@@ -19,7 +19,6 @@ import math
 import numpy as np
 
 from prr_experiments._jit import jit
-from prr_experiments.robot.geometry import BRANCH, DIR_X, DIR_Y, GUIDE_X, GUIDE_Y, JOINT_X, JOINT_Y
 
 STATUS_OK = 0
 STATUS_UNREACHABLE = 1
@@ -28,24 +27,25 @@ STATUS_PLATFORM_SINGULAR = 3
 STATUS_FK_NOT_CONVERGED = 4
 STATUS_STROKE_LIMIT = 5
 
+#: Newton steps the forward kinematics may take before it reports non-convergence.
+FK_MAX_ITERATIONS = 50
+
 
 @jit
-def _joint_offset(geom, leg, cos_phi, sin_phi):
-    bx = geom[leg, JOINT_X]
-    by = geom[leg, JOINT_Y]
+def _joint_offset(geometry, leg, cos_phi, sin_phi):
+    bx = geometry.platform_joints[leg, 0]
+    by = geometry.platform_joints[leg, 1]
     return cos_phi * bx - sin_phi * by, sin_phi * bx + cos_phi * by
 
 
 @jit
-def inverse_kinematics_into(geom, link_length, pose, q_out):
+def inverse_kinematics_into(geometry, pose, q_out):
     """Slider positions of a platform pose, written into ``q_out``.
 
     Parameters
     ----------
-    geom : ndarray, shape (3, 7)
-        Packed geometry (:meth:`RobotGeometry.packed`).
-    link_length : float
-        ``L`` (m).
+    geometry : Geometry
+        The robot's geometry record (:class:`prr_experiments.robot.records.Geometry`).
     pose : ndarray, shape (3,)
         ``X = (x, y, phi)`` (m, m, rad).
     q_out : ndarray, shape (3,)
@@ -58,42 +58,36 @@ def inverse_kinematics_into(geom, link_length, pose, q_out):
     leg : int
         The first leg that cannot reach the pose, -1 if none.
     """
+    link_length = geometry.link_length
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     for leg in range(3):
-        cx, cy = _joint_offset(geom, leg, cos_phi, sin_phi)
-        ux = geom[leg, DIR_X]
-        uy = geom[leg, DIR_Y]
-        wx = pose[0] + cx - geom[leg, GUIDE_X]
-        wy = pose[1] + cy - geom[leg, GUIDE_Y]
+        cx, cy = _joint_offset(geometry, leg, cos_phi, sin_phi)
+        ux = geometry.guide_directions[leg, 0]
+        uy = geometry.guide_directions[leg, 1]
+        wx = pose[0] + cx - geometry.guide_points[leg, 0]
+        wy = pose[1] + cy - geometry.guide_points[leg, 1]
         along = wx * ux + wy * uy
         across = -wx * uy + wy * ux
         radicand = link_length * link_length - across * across
         if not radicand >= 0.0:
             return STATUS_UNREACHABLE, leg
-        q_out[leg] = along + geom[leg, BRANCH] * math.sqrt(radicand)
+        q_out[leg] = along + geometry.branches[leg] * math.sqrt(radicand)
     return STATUS_OK, -1
 
 
 @jit
-def leg_terms_into(geom, pose, q, link_vectors, joint_offsets, direct_rows, deltas):
-    """Per-leg vectors of a consistent ``(X, q)`` pair.
-
-    Outputs (all written in place): ``link_vectors`` ``d_i`` (3, 2); ``joint_offsets`` ``c_i``
-    (3, 2); ``direct_rows`` ``a_i`` (3, 3); ``deltas`` ``delta_i`` (3,).
-    """
+def leg_terms_into(geometry, pose, q, direct_rows, deltas):
+    """Per-leg terms of a consistent ``(X, q)`` pair, written in place: ``direct_rows``
+    ``a_i`` (3, 3) and ``deltas`` ``delta_i = d_i . u_i`` (3,)."""
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     for leg in range(3):
-        cx, cy = _joint_offset(geom, leg, cos_phi, sin_phi)
-        ux = geom[leg, DIR_X]
-        uy = geom[leg, DIR_Y]
-        dx = pose[0] + cx - geom[leg, GUIDE_X] - q[leg] * ux
-        dy = pose[1] + cy - geom[leg, GUIDE_Y] - q[leg] * uy
-        link_vectors[leg, 0] = dx
-        link_vectors[leg, 1] = dy
-        joint_offsets[leg, 0] = cx
-        joint_offsets[leg, 1] = cy
+        cx, cy = _joint_offset(geometry, leg, cos_phi, sin_phi)
+        ux = geometry.guide_directions[leg, 0]
+        uy = geometry.guide_directions[leg, 1]
+        dx = pose[0] + cx - geometry.guide_points[leg, 0] - q[leg] * ux
+        dy = pose[1] + cy - geometry.guide_points[leg, 1] - q[leg] * uy
         direct_rows[leg, 0] = dx
         direct_rows[leg, 1] = dy
         # d . (E c) with E the 90-degree rotation: E c = (-cy, cx).
@@ -102,7 +96,7 @@ def leg_terms_into(geom, pose, q, link_vectors, joint_offsets, direct_rows, delt
 
 
 @jit
-def platform_conditioning(direct_rows, link_length, platform_radius):
+def platform_conditioning(geometry, direct_rows):
     """Hadamard ratio of the scaled direct matrix, in [0, 1]; 0 at a type (ii) singularity.
 
     The rows ``a_i`` are made dimensionless (``d_i / L``, and the moment entry divided by
@@ -110,6 +104,8 @@ def platform_conditioning(direct_rows, link_length, platform_radius):
     three link lines meet in a point or are parallel and the platform can move with the sliders
     locked.
     """
+    link_length = geometry.link_length
+    platform_radius = geometry.platform_radius
     scaled = np.empty((3, 3))
     product = 1.0
     for leg in range(3):
@@ -157,8 +153,7 @@ def inverse3_into(a, out):
 
 @jit
 def velocity_maps_into(
-    geom,
-    link_length,
+    geometry,
     pose,
     pose_rate,
     q,
@@ -185,16 +180,17 @@ def velocity_maps_into(
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     phi_rate = pose_rate[2]
+    link_length = geometry.link_length
     inv_length_sq = 1.0 / (link_length * link_length)
     min_ratio = np.inf
     for leg in range(3):
-        cx, cy = _joint_offset(geom, leg, cos_phi, sin_phi)
-        ux = geom[leg, DIR_X]
-        uy = geom[leg, DIR_Y]
+        cx, cy = _joint_offset(geometry, leg, cos_phi, sin_phi)
+        ux = geometry.guide_directions[leg, 0]
+        uy = geometry.guide_directions[leg, 1]
         ecx = -cy
         ecy = cx
-        dx = pose[0] + cx - geom[leg, GUIDE_X] - q[leg] * ux
-        dy = pose[1] + cy - geom[leg, GUIDE_Y] - q[leg] * uy
+        dx = pose[0] + cx - geometry.guide_points[leg, 0] - q[leg] * ux
+        dy = pose[1] + cy - geometry.guide_points[leg, 1] - q[leg] * uy
         delta = dx * ux + dy * uy
         if abs(delta) < abs(min_ratio) * link_length:
             min_ratio = delta / link_length
@@ -253,7 +249,7 @@ def velocity_maps_into(
 
 
 @jit
-def forward_kinematics_into(geom, link_length, q, guess, pose_out, tolerance, max_iterations):
+def forward_kinematics_into(geometry, q, guess, pose_out, tolerance, max_iterations):
     """Platform pose of the slider positions ``q`` by Newton iteration on the inverse kinematics.
 
     Starts from ``guess`` (warm start: the last solution). Each Newton step solves
@@ -274,7 +270,7 @@ def forward_kinematics_into(geom, link_length, q, guess, pose_out, tolerance, ma
     trial = np.empty(3)
     for k in range(3):
         pose_out[k] = guess[k]
-    status, _ = inverse_kinematics_into(geom, link_length, pose_out, q_trial)
+    status, _ = inverse_kinematics_into(geometry, pose_out, q_trial)
     if status != STATUS_OK:
         return STATUS_UNREACHABLE, 0
     for iteration in range(max_iterations + 1):
@@ -286,7 +282,7 @@ def forward_kinematics_into(geom, link_length, q, guess, pose_out, tolerance, ma
             return STATUS_OK, iteration
         if iteration == max_iterations:
             break
-        jacobian_into(geom, link_length, pose_out, q_trial, jac)
+        jacobian_into(geometry, pose_out, q_trial, jac)
         if inverse3_into(jac, jac_inv) == 0.0 or not np.all(np.isfinite(jac)):
             return STATUS_GUIDE_SINGULAR, iteration
         step = 1.0
@@ -297,7 +293,7 @@ def forward_kinematics_into(geom, link_length, q, guess, pose_out, tolerance, ma
                     + jac_inv[k, 1] * residual[1]
                     + jac_inv[k, 2] * residual[2]
                 )
-            status, _ = inverse_kinematics_into(geom, link_length, trial, q_trial)
+            status, _ = inverse_kinematics_into(geometry, trial, q_trial)
             if status == STATUS_OK:
                 break
             step *= 0.5
@@ -309,7 +305,7 @@ def forward_kinematics_into(geom, link_length, q, guess, pose_out, tolerance, ma
 
 
 @jit
-def jacobian_into(geom, link_length, pose, q, jac):
+def jacobian_into(geometry, pose, q, jac):
     """``J_P`` (3, 3) of the consistent pair ``(X, q)``, written into ``jac``.
 
     Returns the smallest ``|delta_i| / L`` (0 means ``J_P`` does not exist).
@@ -318,13 +314,13 @@ def jacobian_into(geom, link_length, pose, q, jac):
     sin_phi = math.sin(pose[2])
     smallest = np.inf
     for leg in range(3):
-        cx, cy = _joint_offset(geom, leg, cos_phi, sin_phi)
-        ux = geom[leg, DIR_X]
-        uy = geom[leg, DIR_Y]
-        dx = pose[0] + cx - geom[leg, GUIDE_X] - q[leg] * ux
-        dy = pose[1] + cy - geom[leg, GUIDE_Y] - q[leg] * uy
+        cx, cy = _joint_offset(geometry, leg, cos_phi, sin_phi)
+        ux = geometry.guide_directions[leg, 0]
+        uy = geometry.guide_directions[leg, 1]
+        dx = pose[0] + cx - geometry.guide_points[leg, 0] - q[leg] * ux
+        dy = pose[1] + cy - geometry.guide_points[leg, 1] - q[leg] * uy
         delta = dx * ux + dy * uy
-        smallest = min(smallest, abs(delta) / link_length)
+        smallest = min(smallest, abs(delta) / geometry.link_length)
         jac[leg, 0] = dx / delta
         jac[leg, 1] = dy / delta
         jac[leg, 2] = (-dx * cy + dy * cx) / delta

@@ -22,10 +22,11 @@ from prr_experiments.robot.errors import (
     UnreachablePoseError,
 )
 from prr_experiments.robot.geometry import RobotGeometry, RobotParameters
+from prr_experiments.robot.kinematics import FK_MAX_ITERATIONS
+from prr_experiments.robot.records import Geometry
 
 #: Newton tolerance of the forward kinematics on slider positions (m).
 FK_TOLERANCE = 1e-12
-FK_MAX_ITERATIONS = 50
 
 
 def _vector3(name: str, value) -> np.ndarray:
@@ -71,7 +72,7 @@ class PRRRobot:
             value = float(getattr(self, name))
             if not 0.0 <= value < 1.0:
                 raise ValueError(f"{name} = {value!r} is not allowed: it must be in [0, 1)")
-        object.__setattr__(self, "_geom", self.geometry.packed())
+        object.__setattr__(self, "_record", self.geometry.record())
 
     @classmethod
     def default(cls) -> PRRRobot:
@@ -85,9 +86,9 @@ class PRRRobot:
         return self.parameters.theta()
 
     @property
-    def packed_geometry(self) -> np.ndarray:
-        """The (3, 7) geometry array the compiled core takes."""
-        return self._geom
+    def geometry_record(self) -> Geometry:
+        """The :class:`~prr_experiments.robot.records.Geometry` record the compiled core takes."""
+        return self._record
 
     @property
     def link_length(self) -> float:
@@ -114,7 +115,7 @@ class PRRRobot:
         """
         pose = _vector3("pose", pose)
         q = np.empty(3)
-        status, leg = kin.inverse_kinematics_into(self._geom, self.link_length, pose, q)
+        status, leg = kin.inverse_kinematics_into(self._record, pose, q)
         if status != kin.STATUS_OK:
             raise UnreachablePoseError(
                 f"pose X = {_format_pose(pose)} is unreachable: leg {leg + 1} cannot span the "
@@ -131,14 +132,10 @@ class PRRRobot:
         return self._measures(pose, q)
 
     def _measures(self, pose, q):
-        link_vectors = np.empty((3, 2))
-        offsets = np.empty((3, 2))
         rows = np.empty((3, 3))
         deltas = np.empty(3)
-        kin.leg_terms_into(self._geom, pose, q, link_vectors, offsets, rows, deltas)
-        conditioning = kin.platform_conditioning(
-            rows, self.link_length, self.geometry.platform_radius
-        )
+        kin.leg_terms_into(self._record, pose, q, rows, deltas)
+        conditioning = kin.platform_conditioning(self._record, rows)
         return np.abs(deltas) / self.link_length, conditioning
 
     def check_pose(self, pose) -> None:
@@ -189,7 +186,7 @@ class PRRRobot:
         guess = np.zeros(3) if guess is None else _vector3("guess", guess)
         pose = np.empty(3)
         status, iterations = kin.forward_kinematics_into(
-            self._geom, self.link_length, q, guess, pose, FK_TOLERANCE, FK_MAX_ITERATIONS
+            self._record, q, guess, pose, FK_TOLERANCE, FK_MAX_ITERATIONS
         )
         if status != kin.STATUS_OK:
             raise ForwardKinematicsError(
@@ -199,28 +196,26 @@ class PRRRobot:
             )
         return pose
 
-    def _buffers(self, pose, pose_rate):
+    def _terms(self, pose, pose_rate):
         pose = _vector3("pose", pose)
         pose_rate = _vector3("pose_rate", pose_rate)
-        buffers = dyn.new_state_buffers()
-        status, leg, ratio = dyn.state_terms_into(
-            self._geom, self.link_length, pose, pose_rate, buffers
-        )
+        terms = dyn.new_state_terms()
+        status, leg, ratio = dyn.state_terms_into(self._record, pose, pose_rate, terms)
         if status != kin.STATUS_OK:
             self.inverse_kinematics(pose, check=False)  # raises the unreachable error
         if not np.isfinite(ratio) or ratio == 0.0:
             raise GuideSingularityError(
                 f"pose X = {_format_pose(pose)}: a link is exactly perpendicular to its guide"
             )
-        return buffers
+        return terms
 
     def jacobian(self, pose) -> np.ndarray:
         """``J_P(X)`` (3, 3) with ``q_dot = J_P X_dot`` (paper eq. 1)."""
-        return self._buffers(pose, np.zeros(3))[1].copy()
+        return self._terms(pose, np.zeros(3)).jacobian.copy()
 
     def jacobian_rate(self, pose, pose_rate) -> np.ndarray:
         """``dJ_P/dt`` (3, 3) along ``X_dot``, in closed form."""
-        return self._buffers(pose, pose_rate)[2].copy()
+        return self._terms(pose, pose_rate).jacobian_rate.copy()
 
     def link_velocity_maps(self, pose, pose_rate) -> dict[str, np.ndarray]:
         """Link velocity maps (paper eq. 2) and their rates.
@@ -228,12 +223,12 @@ class PRRRobot:
         Returns ``{"centre": V (3, 2, 3), "centre_rate", "spin": w (3, 3), "spin_rate"}``:
         link i's mass-centre velocity is ``V[i] @ X_dot`` and its angular rate ``w[i] @ X_dot``.
         """
-        buffers = self._buffers(pose, pose_rate)
+        terms = self._terms(pose, pose_rate)
         return {
-            "centre": buffers[3].copy(),
-            "centre_rate": buffers[4].copy(),
-            "spin": buffers[5].copy(),
-            "spin_rate": buffers[6].copy(),
+            "centre": terms.link_velocity.copy(),
+            "centre_rate": terms.link_velocity_rate.copy(),
+            "spin": terms.link_spin.copy(),
+            "spin_rate": terms.link_spin_rate.copy(),
         }
 
     # ------------------------------------------------------------------ dynamics
@@ -242,17 +237,17 @@ class PRRRobot:
 
     def mass_matrix(self, pose, theta=None) -> np.ndarray:
         """Platform-space inertia ``M(X)`` (3, 3), motor rotors included."""
-        buffers = self._buffers(pose, np.zeros(3))
+        terms = self._terms(pose, np.zeros(3))
         out = np.empty((3, 3))
-        dyn.combine_basis_into(self._theta(theta), buffers[7], out)
+        dyn.combine_basis_into(self._theta(theta), terms.mass_basis, out)
         return out
 
     def inverse_dynamics(self, pose, pose_rate, pose_accel, theta=None) -> np.ndarray:
         """Slider forces ``F_a`` (N) that produce ``X_ddot`` at ``(X, X_dot)``."""
-        buffers = self._buffers(pose, pose_rate)
+        terms = self._terms(pose, pose_rate)
         force = np.empty(3)
         dyn.slider_force_into(
-            buffers,
+            terms,
             self._theta(theta),
             _vector3("pose_rate", pose_rate),
             _vector3("pose_accel", pose_accel),
@@ -262,10 +257,10 @@ class PRRRobot:
 
     def forward_dynamics(self, pose, pose_rate, force, theta=None) -> np.ndarray:
         """Platform acceleration ``X_ddot`` under slider forces ``force`` (N)."""
-        buffers = self._buffers(pose, pose_rate)
+        terms = self._terms(pose, pose_rate)
         accel = np.empty(3)
         dyn.platform_acceleration_into(
-            buffers,
+            terms,
             self._theta(theta),
             _vector3("pose_rate", pose_rate),
             _vector3("force", force),
@@ -276,49 +271,49 @@ class PRRRobot:
 
     def kinetic_energy(self, pose, pose_rate, theta=None) -> float:
         """Total kinetic energy (J) of platform, links, sliders and motor rotors."""
-        buffers = self._buffers(pose, pose_rate)
+        terms = self._terms(pose, pose_rate)
         return float(
-            dyn.kinetic_energy(buffers, self._theta(theta), _vector3("pose_rate", pose_rate))
+            dyn.kinetic_energy(terms, self._theta(theta), _vector3("pose_rate", pose_rate))
         )
 
-    def _joint_buffers(self, q, q_dot, guess):
+    def _joint_terms(self, q, q_dot, guess):
         pose = self.forward_kinematics(q, guess)
         jac = self.jacobian(pose)
         pose_rate = np.linalg.solve(jac, _vector3("q_dot", q_dot))
-        return pose_rate, self._buffers(pose, pose_rate)
+        return pose_rate, self._terms(pose, pose_rate)
 
     def joint_inertia(self, q, guess=None, theta=None) -> np.ndarray:
         """Joint-space inertia ``H(q)`` (3, 3) of paper eq. 4 (kg)."""
-        _, buffers = self._joint_buffers(q, np.zeros(3), guess)
+        _, terms = self._joint_terms(q, np.zeros(3), guess)
         inertia = np.empty((3, 3))
         coriolis = np.empty((3, 3))
-        dyn.joint_space_into(buffers, self._theta(theta), inertia, coriolis)
+        dyn.joint_space_into(terms, self._theta(theta), inertia, coriolis)
         return inertia
 
     def coriolis(self, q, q_dot, guess=None, theta=None) -> np.ndarray:
         """Joint-space ``C(q, q_dot)`` (3, 3) with ``H_dot - 2C`` skew-symmetric (kg/s)."""
-        _, buffers = self._joint_buffers(q, q_dot, guess)
+        _, terms = self._joint_terms(q, q_dot, guess)
         inertia = np.empty((3, 3))
         coriolis = np.empty((3, 3))
-        dyn.joint_space_into(buffers, self._theta(theta), inertia, coriolis)
+        dyn.joint_space_into(terms, self._theta(theta), inertia, coriolis)
         return coriolis
 
     def regressor(self, q, q_dot, ref_rate, ref_accel, guess=None) -> np.ndarray:
         """``Y(q, q_dot, u, u_dot)`` (3, 6): ``H u_dot + C u + F_v u = Y theta`` (paper eq. 5)."""
-        _, buffers = self._joint_buffers(q, q_dot, guess)
+        _, terms = self._joint_terms(q, q_dot, guess)
         out = np.empty((3, 6))
         dyn.regressor_into(
-            buffers, _vector3("ref_rate", ref_rate), _vector3("ref_accel", ref_accel), out
+            terms, _vector3("ref_rate", ref_rate), _vector3("ref_accel", ref_accel), out
         )
         return out
 
     def prediction_regressors(self, q, q_dot, guess=None) -> tuple[np.ndarray, ...]:
         """``(Y_H, Y_T, Y_v)``, each (3, 6): ``H q_dot``, ``C^T q_dot`` and ``F_v q_dot``."""
-        pose_rate, buffers = self._joint_buffers(q, q_dot, guess)
+        pose_rate, terms = self._joint_terms(q, q_dot, guess)
         momentum = np.empty((3, 6))
         transpose = np.empty((3, 6))
         friction = np.empty((3, 6))
-        dyn.prediction_regressors_into(buffers, pose_rate, momentum, transpose, friction)
+        dyn.prediction_regressors_into(terms, pose_rate, momentum, transpose, friction)
         return momentum, transpose, friction
 
 

@@ -1,7 +1,32 @@
-"""The sampled-data closed-loop simulator."""
+"""The sampled-data closed-loop simulator.
+
+Friendly layer: :func:`simulate` (= :func:`execute` of :func:`prepare_run`), the settings
+dataclasses and :class:`SimulationResult`. Compiled layer: the records of
+:mod:`~prr_experiments.sim.records` and the loop of :mod:`~prr_experiments.sim.loop`; the
+Python-stepped plants (scipy, MuJoCo) in :mod:`~prr_experiments.sim.plants`.
+"""
 
 from prr_experiments.sim.result import SimulationResult
 from prr_experiments.sim.settings import PayloadSettings, SensorSettings, SimSettings
-from prr_experiments.sim.simulate import simulate
+from prr_experiments.sim.setup import (
+    RunSetup,
+    RunSetupError,
+    prepare_run,
+    reference_samples,
+    sample_times,
+)
+from prr_experiments.sim.simulate import execute, simulate
 
-__all__ = ["PayloadSettings", "SensorSettings", "SimSettings", "SimulationResult", "simulate"]
+__all__ = [
+    "PayloadSettings",
+    "RunSetup",
+    "RunSetupError",
+    "SensorSettings",
+    "SimSettings",
+    "SimulationResult",
+    "execute",
+    "prepare_run",
+    "reference_samples",
+    "sample_times",
+    "simulate",
+]

@@ -1,10 +1,10 @@
 """The compiled sampled-data closed loop (SPEC 6).
 
-At each sample ``t_k = k dt``: check the plant's state (run statuses), measure (sensor model),
-run the controller (:func:`~prr_experiments.control.core.controller_step`, which sees only the
-reference and the measurements), log, then integrate the plant over one period with the torque
+At each sample ``t_k = k T``: check the plant's state (run statuses), measure (sensor model),
+run the controller (:func:`~prr_experiments.control.step.controller_step`, which sees only the
+reference and the measurements), log, then integrate the plant over one period with the force
 held (zero-order hold) by ``substeps`` fixed RK4 steps. :func:`control_sample` is shared with
-the adaptive-solver reference loop of :mod:`prr_experiments.sim.reference`.
+the Python-stepped loop of :mod:`prr_experiments.sim.plants` (scipy and MuJoCo plants).
 """
 
 from __future__ import annotations
@@ -14,16 +14,9 @@ import math
 import numpy as np
 
 from prr_experiments._jit import jit
-from prr_experiments.control.core import controller_step
-from prr_experiments.control.layout import (
-    CONTROL_FK_FAILED,
-    CONTROL_OK,
-    O_FORCE,
-    P_DT,
-    S_GAIN,
-    S_THETA,
-)
-from prr_experiments.robot.dynamics import new_state_buffers, plant_derivative_into
+from prr_experiments.control.records import ControlSignals, ControlStatus, ReferenceSample
+from prr_experiments.control.step import controller_step
+from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
 from prr_experiments.robot.kinematics import (
     STATUS_OK,
     inverse_kinematics_into,
@@ -31,156 +24,143 @@ from prr_experiments.robot.kinematics import (
     leg_terms_into,
     platform_conditioning,
 )
-
-RUN_COMPLETED = 0
-RUN_DIVERGED = 1
-RUN_LEFT_WORKSPACE = 2
-RUN_SINGULAR = 3
-RUN_FK_FAILED = 4
-RUN_CONTROLLER_FAILED = 5
-
-#: Detail codes returned beside a run status (what exactly happened).
-DETAIL_NONE = 0
-DETAIL_NOT_FINITE = 1
-DETAIL_TOO_FAST = 2
-DETAIL_UNREACHABLE = 3
-DETAIL_STROKE = 4
-DETAIL_GUIDE = 5
-DETAIL_PLATFORM = 6
-
-# Layout of the plant limits vector.
-LIMIT_PLATFORM_RADIUS, LIMIT_GUIDE, LIMIT_PLATFORM, LIMIT_SPEED = range(4)
+from prr_experiments.sim.records import LoopOutcome, PlantDetail, RunStatus
 
 
 @jit
-def plant_status(geom, link_length, limits, strokes, plant_state):
-    """Run status of a plant state: ``(status, detail, leg)``; ``RUN_COMPLETED`` if healthy."""
+def plant_status(plant, plant_state):
+    """Run status of a plant state: ``(status, detail, leg)``; ``COMPLETED`` if healthy."""
+    geometry = plant.geometry
     for k in range(6):
         if not math.isfinite(plant_state[k]):
-            return RUN_DIVERGED, DETAIL_NOT_FINITE, -1
+            return RunStatus.DIVERGED, PlantDetail.NOT_FINITE, -1
     speed = max(
         abs(plant_state[3]),
         abs(plant_state[4]),
-        abs(plant_state[5]) * limits[LIMIT_PLATFORM_RADIUS],
+        abs(plant_state[5]) * geometry.platform_radius,
     )
-    if speed > limits[LIMIT_SPEED]:
-        return RUN_DIVERGED, DETAIL_TOO_FAST, -1
+    if speed > plant.limits.divergence_speed:
+        return RunStatus.DIVERGED, PlantDetail.TOO_FAST, -1
     q = np.empty(3)
-    status, leg = inverse_kinematics_into(geom, link_length, plant_state[:3], q)
+    status, leg = inverse_kinematics_into(geometry, plant_state[:3], q)
     if status != STATUS_OK:
-        return RUN_LEFT_WORKSPACE, DETAIL_UNREACHABLE, leg
+        return RunStatus.LEFT_WORKSPACE, PlantDetail.UNREACHABLE, leg
     for leg in range(3):
-        if q[leg] < strokes[leg, 0] or q[leg] > strokes[leg, 1]:
-            return RUN_LEFT_WORKSPACE, DETAIL_STROKE, leg
-    link_vectors = np.empty((3, 2))
-    offsets = np.empty((3, 2))
+        if q[leg] < geometry.stroke_limits[leg, 0] or q[leg] > geometry.stroke_limits[leg, 1]:
+            return RunStatus.LEFT_WORKSPACE, PlantDetail.STROKE, leg
     rows = np.empty((3, 3))
     deltas = np.empty(3)
-    leg_terms_into(geom, plant_state[:3], q, link_vectors, offsets, rows, deltas)
+    leg_terms_into(geometry, plant_state[:3], q, rows, deltas)
     for leg in range(3):
-        if abs(deltas[leg]) / link_length < limits[LIMIT_GUIDE]:
-            return RUN_SINGULAR, DETAIL_GUIDE, leg
-    conditioning = platform_conditioning(rows, link_length, limits[LIMIT_PLATFORM_RADIUS])
-    if conditioning < limits[LIMIT_PLATFORM]:
-        return RUN_SINGULAR, DETAIL_PLATFORM, -1
-    return RUN_COMPLETED, DETAIL_NONE, -1
+        if abs(deltas[leg]) / geometry.link_length < plant.limits.guide_threshold:
+            return RunStatus.SINGULAR, PlantDetail.GUIDE, leg
+    if platform_conditioning(geometry, rows) < plant.limits.platform_threshold:
+        return RunStatus.SINGULAR, PlantDetail.PLATFORM, -1
+    return RunStatus.COMPLETED, PlantDetail.NONE, -1
 
 
 @jit
-def sensor_into(sensor, q_true, q_dot_true, noise_row, previous_q, first, dt, out):
-    """Sensor model: ``out[:3]`` measured ``q``, ``out[3:6]`` measured ``q_dot``.
+def measure(sensor, k, period, q_true, q_dot_true, previous_q, q_out, q_dot_out):
+    """The sensor model at sample ``k``: measured ``q`` into ``q_out``, ``q_dot`` into
+    ``q_dot_out``.
 
-    ``sensor = (resolution, difference)``: positions quantized to ``resolution`` metres (0 for
-    none) after adding ``noise_row[:3]``; velocity by backward difference of the measured
-    positions if ``difference`` is 1 (zero at the first sample), else ``q_dot_true`` plus
-    ``noise_row[3:]``.
+    Positions get ``sensor.position_noise[k]`` and are quantized to ``sensor.resolution``
+    (0: none); the velocity is the backward difference of the measured positions over one
+    ``period`` if ``sensor.difference_velocity`` (zero at the first sample, which is at rest),
+    else the true ``q_dot`` plus ``sensor.velocity_noise[k]``.
     """
-    resolution = sensor[0]
+    resolution = sensor.resolution
     for leg in range(3):
-        value = q_true[leg] + noise_row[leg]
+        value = q_true[leg] + sensor.position_noise[k, leg]
         if resolution > 0.0:
             value = resolution * np.round(value / resolution)
-        out[leg] = value
-        if sensor[1] != 0.0:
-            out[3 + leg] = 0.0 if first else (value - previous_q[leg]) / dt
+        q_out[leg] = value
+        if sensor.difference_velocity:
+            q_dot_out[leg] = 0.0 if k == 0 else (value - previous_q[leg]) / period
         else:
-            out[3 + leg] = q_dot_true[leg] + noise_row[3 + leg]
+            q_dot_out[leg] = q_dot_true[leg] + sensor.velocity_noise[k, leg]
 
 
 @jit
-def joint_state_into(geom, link_length, plant_state, out):
+def joint_state_into(geometry, plant_state, out):
     """The true slider state of a platform-coordinate plant: ``out = (q, q_dot)`` (6,)."""
     q_true = out[:3]
-    inverse_kinematics_into(geom, link_length, plant_state[:3], q_true)
+    inverse_kinematics_into(geometry, plant_state[:3], q_true)
     jac = np.empty((3, 3))
-    jacobian_into(geom, link_length, plant_state[:3], q_true, jac)
+    jacobian_into(geometry, plant_state[:3], q_true, jac)
     out[3:6] = jac @ plant_state[3:6]
 
 
 @jit
-def control_sample(
-    k,
-    plant_geom,
-    plant_length,
-    limits,
-    strokes,
-    plant_state,
-    joint_state,
-    sensor,
-    noise,
-    control_geom,
-    control_length,
-    params,
-    state,
-    references,
-    log_plant,
-    log_sensor,
-    log_output,
-    log_theta,
-    log_gain,
-):
+def signals_at(log, k):
+    """Row ``k`` of the logged signals, as views (the controller writes straight into them)."""
+    s = log.signals
+    return ControlSignals(
+        s.torque[k],
+        s.force[k],
+        s.q_desired[k],
+        s.q_dot_desired[k],
+        s.tracking_error[k],
+        s.synchronization_error[k],
+        s.coupled_error[k],
+        s.sliding_variable[k],
+        s.pose_estimate[k],
+        s.prediction_error[k],
+    )
+
+
+@jit
+def theta_at(payload, k):
+    """The plant's true parameters over the period that starts at sample ``k``."""
+    return payload.theta_after if k >= payload.step_index else payload.theta_before
+
+
+@jit
+def control_sample(k, plant, plant_state, joint_state, sensor, params, state, references, log):
     """Everything that happens at sample ``k``: check the plant, measure, control, log.
 
     ``plant_state`` is the platform state (for the health checks and the log) and
     ``joint_state`` the plant's true ``(q, q_dot)``, which the sensor model measures (from our
-    inverse kinematics, or from another plant's own joints). Returns ``(status, detail, leg)``;
-    the logs' row ``k`` is complete only on success.
+    inverse kinematics, or from another plant's own joints). Returns ``(status, plant_detail,
+    control_status, leg)``; row ``k`` of ``log`` is complete only on success.
     """
-    status, detail, leg = plant_status(plant_geom, plant_length, limits, strokes, plant_state)
-    if status != RUN_COMPLETED:
-        return status, detail, leg
-    dt = params[P_DT]
-    log_plant[k, :] = plant_state
-    previous = log_sensor[k - 1, :3] if k > 0 else log_sensor[0, :3]
-    sensor_into(
-        sensor, joint_state[:3], joint_state[3:6], noise[k], previous, k == 0, dt, log_sensor[k]
+    status, detail, leg = plant_status(plant, plant_state)
+    if status != RunStatus.COMPLETED:
+        return status, detail, ControlStatus.OK, leg
+    log.pose[k, :] = plant_state[:3]
+    log.pose_rate[k, :] = plant_state[3:6]
+    log.q[k, :] = joint_state[:3]
+    previous = log.q_measured[k - 1] if k > 0 else log.q_measured[0]
+    measure(
+        sensor,
+        k,
+        params.period,
+        joint_state[:3],
+        joint_state[3:6],
+        previous,
+        log.q_measured[k],
+        log.q_dot_measured[k],
     )
-    log_sensor[k, 6:9] = joint_state[:3]
+    reference = ReferenceSample(references.pose[k], references.rate[k], references.accel[k])
     control = controller_step(
-        control_geom,
-        control_length,
-        params,
-        state,
-        references[k],
-        log_sensor[k, :3],
-        log_sensor[k, 3:6],
-        log_output[k],
+        params, state, reference, log.q_measured[k], log.q_dot_measured[k], signals_at(log, k)
     )
-    if control != CONTROL_OK:
-        return (
-            (RUN_FK_FAILED if control == CONTROL_FK_FAILED else RUN_CONTROLLER_FAILED),
-            control,
-            -1,
+    if control != ControlStatus.OK:
+        failed = (
+            RunStatus.FK_FAILED
+            if control == ControlStatus.FK_FAILED
+            else RunStatus.CONTROLLER_FAILED
         )
+        return failed, PlantDetail.NONE, control, -1
     for j in range(6):
-        log_theta[k, j] = state[S_THETA + j]
-        log_gain[k, j] = state[S_GAIN + 7 * j]
-    return RUN_COMPLETED, DETAIL_NONE, -1
+        log.theta_hat[k, j] = state.estimator.theta_hat[j]
+        log.gain_diagonal[k, j] = state.estimator.gain[j, j]
+    return RunStatus.COMPLETED, PlantDetail.NONE, ControlStatus.OK, -1
 
 
 @jit
-def rk4_period_into(geom, link_length, theta, force, plant_state, period, substeps, buffers):
-    """Advance ``plant_state`` (6,) over ``period`` with ``force`` held, by fixed-step RK4.
+def rk4_period_into(geometry, theta, force, plant_state, period, substeps, terms):
+    """Advance ``plant_state`` (6,) over ``period`` with ``force`` (N) held, by fixed-step RK4.
 
     Returns ``STATUS_OK`` or the kinematics status of a stage that left the reachable set.
     """
@@ -192,24 +172,22 @@ def rk4_period_into(geom, link_length, theta, force, plant_state, period, subste
     k4 = np.empty(6)
     stage = np.empty(6)
     for _ in range(substeps):
-        status = plant_derivative_into(
-            geom, link_length, theta, plant_state, force, buffers, scratch, k1
-        )
+        status = plant_derivative_into(geometry, theta, plant_state, force, terms, scratch, k1)
         if status != STATUS_OK:
             return status
         for j in range(6):
             stage[j] = plant_state[j] + 0.5 * h * k1[j]
-        status = plant_derivative_into(geom, link_length, theta, stage, force, buffers, scratch, k2)
+        status = plant_derivative_into(geometry, theta, stage, force, terms, scratch, k2)
         if status != STATUS_OK:
             return status
         for j in range(6):
             stage[j] = plant_state[j] + 0.5 * h * k2[j]
-        status = plant_derivative_into(geom, link_length, theta, stage, force, buffers, scratch, k3)
+        status = plant_derivative_into(geometry, theta, stage, force, terms, scratch, k3)
         if status != STATUS_OK:
             return status
         for j in range(6):
             stage[j] = plant_state[j] + h * k3[j]
-        status = plant_derivative_into(geom, link_length, theta, stage, force, buffers, scratch, k4)
+        status = plant_derivative_into(geometry, theta, stage, force, terms, scratch, k4)
         if status != STATUS_OK:
             return status
         for j in range(6):
@@ -218,84 +196,67 @@ def rk4_period_into(geom, link_length, theta, force, plant_state, period, subste
 
 
 @jit
-def run_closed_loop(
-    plant_geom,
-    plant_length,
-    limits,
-    strokes,
-    theta_before,
-    theta_after,
-    step_index,
-    initial_state,
-    substeps,
-    sensor,
-    noise,
-    control_geom,
-    control_length,
-    params,
-    state,
-    references,
-    log_plant,
-    log_sensor,
-    log_output,
-    log_theta,
-    log_gain,
-):
-    """The whole fixed-step run. Returns ``(status, samples_done, detail, leg)``.
+def run_closed_loop(plant, sensor, params, state, references, initial_state, substeps, log):
+    """The whole fixed-step run on the compiled plant model.
 
-    The true parameters are ``theta_before`` for periods starting before sample
-    ``step_index`` and ``theta_after`` from then on (a payload step at a sample instant).
+    Parameters
+    ----------
+    plant : PlantModel
+    sensor : SensorModel
+    params : ControllerParams
+    state : ControllerState
+        A fresh state (updated in place: it is the run's).
+    references : References
+        ``n`` samples.
+    initial_state : ndarray, shape (6,)
+        The plant's ``(X, X_dot)`` at the first sample (not modified).
+    substeps : int
+        RK4 steps per control period.
+    log : RunLog
+        ``n`` rows, filled.
+
+    Returns
+    -------
+    LoopOutcome
     """
-    n = references.shape[0]
-    period = params[P_DT]
+    n = references.pose.shape[0]
+    period = params.period
     plant_state = initial_state.copy()
     joint_state = np.empty(6)
-    buffers = new_state_buffers()
+    terms = new_state_terms()
     for k in range(n):
-        joint_state_into(plant_geom, plant_length, plant_state, joint_state)
-        status, detail, leg = control_sample(
-            k,
-            plant_geom,
-            plant_length,
-            limits,
-            strokes,
-            plant_state,
-            joint_state,
-            sensor,
-            noise,
-            control_geom,
-            control_length,
-            params,
-            state,
-            references,
-            log_plant,
-            log_sensor,
-            log_output,
-            log_theta,
-            log_gain,
+        joint_state_into(plant.geometry, plant_state, joint_state)
+        status, detail, control, leg = control_sample(
+            k, plant, plant_state, joint_state, sensor, params, state, references, log
         )
-        if status != RUN_COMPLETED:
-            return status, k, detail, leg
+        if status != RunStatus.COMPLETED:
+            return LoopOutcome(status, k, detail, control, leg)
         if k == n - 1:
             break
-        theta = theta_after if k >= step_index else theta_before
-        force = log_output[k, O_FORCE : O_FORCE + 3]
         kinematic = rk4_period_into(
-            plant_geom, plant_length, theta, force, plant_state, period, substeps, buffers
+            plant.geometry,
+            theta_at(plant.payload, k),
+            log.signals.force[k],
+            plant_state,
+            period,
+            substeps,
+            terms,
         )
         if kinematic != STATUS_OK:
-            return RUN_LEFT_WORKSPACE, k + 1, DETAIL_UNREACHABLE, -1
-    return RUN_COMPLETED, n, DETAIL_NONE, -1
+            return LoopOutcome(
+                RunStatus.LEFT_WORKSPACE, k + 1, PlantDetail.UNREACHABLE, ControlStatus.OK, -1
+            )
+    return LoopOutcome(RunStatus.COMPLETED, n, PlantDetail.NONE, ControlStatus.OK, -1)
 
 
 @jit
-def first_bad_pose(geom, link_length, limits, strokes, poses):
+def first_bad_pose(plant, poses):
     """Index of the first pose (rows of ``poses``, (n, 3)) that is unusable, with its status,
-    detail and leg; ``(-1, RUN_COMPLETED, DETAIL_NONE, -1)`` if all are fine."""
+    detail and leg; ``(-1, COMPLETED, NONE, -1)`` if all are fine."""
     state = np.zeros(6)
     for k in range(poses.shape[0]):
         state[:3] = poses[k]
-        status, detail, leg = plant_status(geom, link_length, limits, strokes, state)
-        if status != RUN_COMPLETED:
+        status, detail, leg = plant_status(plant, state)
+        if status != RunStatus.COMPLETED:
             return k, status, detail, leg
-    return -1, RUN_COMPLETED, DETAIL_NONE, -1
+    return -1, RunStatus.COMPLETED, PlantDetail.NONE, -1

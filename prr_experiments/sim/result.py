@@ -9,15 +9,6 @@ import pandas as pd
 
 from prr_experiments.robot import PARAMETER_NAMES
 
-STATUS_NAMES = {
-    0: "completed",
-    1: "diverged",
-    2: "left_workspace",
-    3: "singular",
-    4: "fk_failed",
-    5: "controller_failed",
-}
-
 #: Signals with shape (n, 3) and the names of their columns in :meth:`to_dataframe`.
 VECTOR_SIGNALS = {
     "pose": ("x", "y", "phi"),

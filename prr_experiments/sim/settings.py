@@ -147,3 +147,9 @@ class SimSettings:
     @property
     def control_period(self) -> float:
         return 1.0 / self.control_rate
+
+    def run_duration(self, trajectory) -> float:
+        """Simulated time (s): ``duration`` if set, else the trajectory's end + ``settle_time``."""
+        if self.duration is not None:
+            return self.duration
+        return trajectory.duration + self.settle_time

@@ -6,9 +6,15 @@ from hypothesis import given, settings
 from prr_experiments import trajectories as tr
 from prr_experiments.bench.reference import NumpyController, NumpyModel, numpy_closed_loop
 from prr_experiments.control import EstimatorSettings, as_controller, pd_controller
-from prr_experiments.robot.dynamics import new_state_buffers, plant_derivative_into
-from prr_experiments.sim import PayloadSettings, SensorSettings, SimSettings, simulate
-from prr_experiments.sim.simulate import reference_samples, sample_times
+from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
+from prr_experiments.sim import (
+    PayloadSettings,
+    SensorSettings,
+    SimSettings,
+    reference_samples,
+    sample_times,
+    simulate,
+)
 from tests.conftest import pose_rates, workspace_poses
 
 REFERENCES = reference_samples(tr.paper(), sample_times(0.03, 10_000.0))
@@ -22,12 +28,11 @@ def test_plant_derivative_agrees(robot, pose, pose_rate):
     force = np.array([300.0, -1200.0, 800.0])
     compiled = np.empty(6)
     plant_derivative_into(
-        robot.packed_geometry,
-        robot.link_length,
+        robot.geometry_record,
         theta,
         state,
         force,
-        new_state_buffers(),
+        new_state_terms(),
         np.empty((4, 3, 3)),
         compiled,
     )

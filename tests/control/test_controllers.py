@@ -1,5 +1,3 @@
-import inspect
-
 import numpy as np
 import pytest
 
@@ -8,12 +6,18 @@ from prr_experiments.control import (
     EstimatorSettings,
     adaptive_controller,
     as_controller,
-    core,
+    estimation,
     pd_controller,
 )
 from prr_experiments.robot import PRRRobot
-from prr_experiments.sim import PayloadSettings, SensorSettings, SimSettings, simulate
-from prr_experiments.sim.simulate import reference_samples, sample_times
+from prr_experiments.sim import (
+    PayloadSettings,
+    SensorSettings,
+    SimSettings,
+    reference_samples,
+    sample_times,
+    simulate,
+)
 
 PAPER_REFERENCES = reference_samples(tr.paper(), sample_times(0.03, 10_000.0))
 
@@ -36,7 +40,7 @@ def test_as_with_zero_gamma_is_plain_adaptive_exactly(robot: PRRRobot):
     payload = PayloadSettings(mass=0.5)
     runs = []
     for controller in (
-        as_controller(robot, sync_weight=0.0, references=PAPER_REFERENCES),
+        as_controller(robot, Gamma=0.0, references=PAPER_REFERENCES),
         adaptive_controller(robot, references=PAPER_REFERENCES),
     ):
         runs.append(simulate(robot, controller, tr.paper(), payload=payload))
@@ -68,24 +72,51 @@ def test_controller_replayed_on_recorded_measurements_gives_the_same_torques(rob
     result = simulate(robot, build(), tr.paper(), settings, PayloadSettings(mass=1.0))
     assert result.ok
     replay = build()
-    replay.reset(result.pose_desired[0])
+    state = replay.initial_state(result.pose_desired[0])
     references = np.hstack(
         [result.pose_desired, result.pose_rate_desired, tr.paper().evaluate(result.time)[2]]
     )
     torques = np.array(
         [
-            replay.step(t, reference, q, q_dot)
-            for t, reference, q, q_dot in zip(
-                result.time, references, result.q_measured, result.q_dot_measured, strict=True
+            replay.step(state, reference, q, q_dot).torque
+            for reference, q, q_dot in zip(
+                references, result.q_measured, result.q_dot_measured, strict=True
             )
         ]
     )
     np.testing.assert_array_equal(torques, result.torque)
 
 
-def test_controller_step_takes_no_plant_state():
-    names = list(inspect.signature(core.controller_step.py_func).parameters)
-    assert names == ["geom", "link_length", "params", "state", "reference", "q", "q_dot", "out"]
+@pytest.mark.parametrize("kind", ["as", "pd"])
+def test_runs_leave_the_controller_unchanged(robot, kind):
+    """Two runs of one controller object, in either order, equal runs of fresh objects: a run
+    never writes into the controller (oracle parameters, torque limit, state)."""
+
+    def build():
+        if kind == "pd":
+            return pd_controller(robot)
+        return as_controller(
+            robot,
+            estimator=EstimatorSettings(mode="oracle"),
+            references=PAPER_REFERENCES,
+            true_theta=robot.theta,
+        )
+
+    limited = (SimSettings(torque_limit=5.0), PayloadSettings(mass=1.0))
+    free = (SimSettings(), PayloadSettings())
+    fresh = {
+        name: simulate(robot, build(), tr.paper(), *case)
+        for name, case in (("limited", limited), ("free", free))
+    }
+    assert np.max(np.abs(fresh["limited"].torque)) == pytest.approx(5.0)
+    assert np.max(np.abs(fresh["free"].torque)) > 20.0
+    for order in (("limited", "free"), ("free", "limited")):
+        shared = build()
+        for name in order:
+            case = limited if name == "limited" else free
+            result = simulate(robot, shared, tr.paper(), *case)
+            np.testing.assert_array_equal(result.torque, fresh[name].torque, err_msg=str(order))
+            np.testing.assert_array_equal(result.theta_hat, fresh[name].theta_hat)
 
 
 def test_gain_matrix_update_is_the_exact_inverse_update():
@@ -95,7 +126,7 @@ def test_gain_matrix_update_is_the_exact_inverse_update():
     prediction = rng.normal(size=(3, 6))
     forgetting, dt = 0.7, 1e-3
     updated = gain.copy()
-    core._update_gain_matrix(updated, prediction, forgetting, dt)
+    estimation.update_gain_matrix(updated, prediction, forgetting, dt)
     expected_inverse = (1 - forgetting * dt) * np.linalg.inv(gain) + dt * prediction.T @ prediction
     np.testing.assert_allclose(np.linalg.inv(updated), expected_inverse, rtol=1e-9)
     np.testing.assert_allclose(updated, updated.T, atol=0)
@@ -108,7 +139,7 @@ def test_spectral_norm_by_power_iteration():
     gain = root @ root.T
     vector = np.full(6, 1 / np.sqrt(6))
     for _ in range(20):
-        norm = core._spectral_norm(gain, vector)
+        norm = estimation.spectral_norm(gain, vector)
     assert norm == pytest.approx(np.linalg.eigvalsh(gain).max(), rel=1e-9)
 
 
@@ -116,18 +147,18 @@ def test_spectral_norm_by_power_iteration():
     ("make", "message"),
     [
         (
-            lambda r: as_controller(r, sliding_gain=-1.0, references=PAPER_REFERENCES),
+            lambda r: as_controller(r, K_r=-1.0, references=PAPER_REFERENCES),
             r"K_r = -1.0 is not allowed",
         ),
         (
-            lambda r: as_controller(r, error_gain=0.0, references=PAPER_REFERENCES),
+            lambda r: as_controller(r, Lambda=0.0, references=PAPER_REFERENCES),
             r"Lambda = 0.0 is not allowed",
         ),
         (
-            lambda r: as_controller(r, sync_gain=[1, 1, 0], references=PAPER_REFERENCES),
+            lambda r: as_controller(r, K_C=[1, 1, 0], references=PAPER_REFERENCES),
             r"K_C = \[1, 1, 0\] is not allowed",
         ),
-        (lambda r: pd_controller(r, position_gain=0.0), r"position_gain = 0.0 is not allowed"),
+        (lambda r: pd_controller(r, K_p=0.0), r"K_p = 0.0 is not allowed"),
         (lambda r: pd_controller(r, control_rate=-5.0), r"control_rate = -5.0 is not allowed"),
         (lambda r: as_controller(r), r"needs `references`"),
         (
@@ -186,7 +217,7 @@ def test_regressor_column_rms_matches_the_friendly_api(robot):
     np.testing.assert_allclose(regressor_column_rms(robot, references), expected, rtol=1e-12)
 
 
-def _lyapunov_values(robot, result, coupled_gain, coupling):
+def _lyapunov_values(robot, result, K_e, coupling):
     """V = r^T H r / 2 + e*^T K e* / 2 with K = K_e (I + K_B)^-1 (exact parameters)."""
     values = []
     for q, pose, sliding, coupled in zip(
@@ -194,15 +225,14 @@ def _lyapunov_values(robot, result, coupled_gain, coupling):
     ):
         inertia = robot.joint_inertia(q, guess=pose)
         values.append(
-            0.5 * sliding @ inertia @ sliding
-            + 0.5 * coupled_gain / (1 + coupling) * coupled @ coupled
+            0.5 * sliding @ inertia @ sliding + 0.5 * K_e / (1 + coupling) * coupled @ coupled
         )
     return np.array(values)
 
 
 @pytest.mark.parametrize(
     "gains",
-    [{}, {"sliding_gain": 2000.0, "coupled_gain": 2e5, "error_gain": 5.0}],
+    [{}, {"K_r": 2000.0, "K_e": 2e5, "Lambda": 5.0}],
     ids=["paper gains", "stiff gains"],
 )
 def test_lyapunov_variant_never_increases_its_lyapunov_function(robot, gains):
@@ -215,7 +245,7 @@ def test_lyapunov_variant_never_increases_its_lyapunov_function(robot, gains):
     settings = SimSettings(initial_offset=(0.001, -0.0005, 0.01), duration=0.5)
     result = simulate(robot, controller, hold, settings)
     assert result.ok
-    values = _lyapunov_values(robot, result, gains.get("coupled_gain", 50.4), 1.03 * 1.0)
+    values = _lyapunov_values(robot, result, gains.get("K_e", 50.4), 1.03 * 1.0)
     assert np.all(np.diff(values) <= 1e-12 * values[0])
     assert values[-1] < 0.9 * values[0]
     if gains:
@@ -227,7 +257,7 @@ def test_lyapunov_variant_with_zero_gamma_is_plain_adaptive(robot):
     runs = [
         simulate(robot, make(robot, references=PAPER_REFERENCES), tr.paper())
         for make in (
-            lambda r, **k: as_controller(r, sync_weight=0.0, variant="lyapunov", **k),
+            lambda r, **k: as_controller(r, Gamma=0.0, variant="lyapunov", **k),
             adaptive_controller,
         )
     ]
@@ -251,7 +281,7 @@ def test_filtered_difference_stability_limit(robot, filter_rate, gamma, stable):
     assert predicted == stable
     controller = as_controller(
         robot,
-        sync_weight=gamma,
+        Gamma=gamma,
         estimator=EstimatorSettings(mode="none"),
         accel_estimate="filtered_difference",
         accel_filter_rate=filter_rate,

@@ -4,8 +4,14 @@ import pytest
 from prr_experiments import trajectories as tr
 from prr_experiments.control import EstimatorSettings, as_controller, pd_controller
 from prr_experiments.robot import PRRRobot, RobotGeometry
-from prr_experiments.sim import PayloadSettings, SensorSettings, SimSettings, simulate
-from prr_experiments.sim.simulate import reference_samples, sample_times
+from prr_experiments.sim import (
+    PayloadSettings,
+    SensorSettings,
+    SimSettings,
+    reference_samples,
+    sample_times,
+    simulate,
+)
 
 
 def _exact_as(robot, rate):
@@ -151,7 +157,7 @@ def _stroke_limited(robot, margin):
 
 
 def _overshooting_pd(robot):
-    return pd_controller(robot, position_gain=2e6, velocity_gain=1.0, feedforward=False)
+    return pd_controller(robot, K_p=2e6, K_d=1.0, feedforward=False)
 
 
 @pytest.mark.parametrize(

@@ -1,0 +1,161 @@
+"""The bounded-gain-forgetting composite estimator (SPEC 5.3, paper eqs. 16-18), compiled.
+
+One call of :func:`update_estimate` per sample advances the filters, the gain matrix ``P`` and
+``theta_hat`` of an :class:`~prr_experiments.control.records.EstimatorState` in place.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from prr_experiments._jit import jit
+from prr_experiments.control.records import EstimatorMode
+from prr_experiments.robot.dynamics import prediction_regressors_into
+from prr_experiments.robot.geometry import N_PARAMETERS
+from prr_experiments.robot.kinematics import inverse3_into
+
+
+@jit
+def spectral_norm(gain, vector):
+    """``||P||_2`` of the symmetric PSD ``P`` by power iteration warm-started from ``vector``.
+
+    ``P`` changes little between samples, so two iterations from the last vector track the
+    dominant eigenvalue; the Rayleigh quotient is returned and ``vector`` updated in place.
+    """
+    product = np.empty(N_PARAMETERS)
+    for _ in range(2):
+        size = 0.0
+        for r in range(N_PARAMETERS):
+            total = 0.0
+            for c in range(N_PARAMETERS):
+                total += gain[r, c] * vector[c]
+            product[r] = total
+            size += total * total
+        size = math.sqrt(size)
+        if size == 0.0:
+            return 0.0
+        for r in range(N_PARAMETERS):
+            vector[r] = product[r] / size
+    norm = 0.0
+    for r in range(N_PARAMETERS):
+        for c in range(N_PARAMETERS):
+            norm += vector[r] * gain[r, c] * vector[c]
+    return norm
+
+
+@jit
+def update_gain_matrix(gain, prediction_regressor, forgetting_rate, dt):
+    """One exact step of ``d(P^-1)/dt = -lambda P^-1 + W^T W`` (Euler in ``P^-1``).
+
+    ``P^-1 <- (1 - lambda dt) P^-1 + dt W^T W``, written with the matrix-inversion lemma so
+    only a 3x3 system is solved:
+    ``P <- [P - P W^T (((1 - lambda dt)/dt) I + W P W^T)^-1 W P] / (1 - lambda dt)``.
+    ``P`` stays symmetric positive semi-definite for any ``dt`` (no step-size limit), and the
+    directions with ``P = 0`` (parameters not estimated) stay zero.
+    """
+    keep = 1.0 - forgetting_rate * dt
+    pw = gain @ prediction_regressor.T  # (6, 3)
+    inner = prediction_regressor @ pw  # (3, 3)
+    for r in range(3):
+        inner[r, r] += keep / dt
+    inner_inv = np.empty((3, 3))
+    if inverse3_into(inner, inner_inv) == 0.0:
+        return
+    correction = pw @ inner_inv @ pw.T
+    for r in range(N_PARAMETERS):
+        for c in range(N_PARAMETERS):
+            gain[r, c] = (gain[r, c] - correction[r, c]) / keep
+    # Symmetrize against rounding.
+    for r in range(N_PARAMETERS):
+        for c in range(r + 1, N_PARAMETERS):
+            mean = 0.5 * (gain[r, c] + gain[c, r])
+            gain[r, c] = mean
+            gain[c, r] = mean
+
+
+@jit
+def filter_regressor(filtered, previous, current, alpha):
+    """First-order filter ``lambda_f / (p + lambda_f)`` of a (3, 6) signal, exact for a
+    linear-in-time input (trapezoidal average of the last two samples); ``previous`` becomes
+    ``current``."""
+    for r in range(3):
+        for c in range(N_PARAMETERS):
+            average = 0.5 * (previous[r, c] + current[r, c])
+            filtered[r, c] = alpha * filtered[r, c] + (1.0 - alpha) * average
+            previous[r, c] = current[r, c]
+
+
+@jit
+def update_estimate(
+    params, period, first_sample, estimate, terms, pose_rate, regressor, sliding, applied_force
+):
+    """Advance the estimator by one sample; returns the prediction error ``e_1`` (3,) (N).
+
+    Parameters
+    ----------
+    params : EstimatorParams
+    period : float
+        Control period (s).
+    first_sample : bool
+        True at the run's first sample (the trapezoidal filters then start from the current
+        regressors).
+    estimate : EstimatorState
+        Updated in place.
+    terms : StateTerms
+        The state terms at the controller's measured ``(X_hat, X_hat_dot)``.
+    pose_rate : ndarray, shape (3,)
+        ``X_hat_dot``.
+    regressor : ndarray, shape (3, 6)
+        ``Y(q, q_dot, u, u_dot)`` of this sample's control law.
+    sliding : ndarray, shape (3,)
+        The sliding variable ``r``.
+    applied_force : ndarray, shape (3,)
+        ``F_a`` held over the last period (N).
+    """
+    theta_hat = estimate.theta_hat
+    gain = estimate.gain
+    alpha = math.exp(-params.filter_rate * period)
+    momentum = np.empty((3, N_PARAMETERS))
+    transpose = np.empty((3, N_PARAMETERS))
+    friction = np.empty((3, N_PARAMETERS))
+    prediction_regressors_into(terms, pose_rate, momentum, transpose, friction)
+    if first_sample:
+        estimate.previous_momentum[:, :] = momentum
+        estimate.previous_transpose[:, :] = transpose
+        estimate.previous_friction[:, :] = friction
+    filter_regressor(estimate.filtered_momentum, estimate.previous_momentum, momentum, alpha)
+    filter_regressor(estimate.filtered_transpose, estimate.previous_transpose, transpose, alpha)
+    filter_regressor(estimate.filtered_friction, estimate.previous_friction, friction, alpha)
+    # The force was held over the last period, so its filter update is exact.
+    filtered_force = estimate.filtered_force
+    for r in range(3):
+        filtered_force[r] = alpha * filtered_force[r] + (1.0 - alpha) * applied_force[r]
+    # W theta = F[F_a] for the true theta (no acceleration needed).
+    prediction = np.empty((3, N_PARAMETERS))
+    for r in range(3):
+        for c in range(N_PARAMETERS):
+            prediction[r, c] = (
+                params.filter_rate * (momentum[r, c] - estimate.filtered_momentum[r, c])
+                - estimate.filtered_transpose[r, c]
+                + estimate.filtered_friction[r, c]
+            )
+    prediction_error = np.zeros(3)
+    if params.mode == EstimatorMode.COMPOSITE:
+        prediction_error = prediction @ theta_hat
+        for r in range(3):
+            prediction_error[r] -= filtered_force[r]
+    elif params.mode == EstimatorMode.ORACLE:
+        # Simulation only: the true parameters are known here and nowhere else.
+        prediction_error = prediction @ (theta_hat - params.theta_true)
+    if params.mode == EstimatorMode.COMPOSITE or params.mode == EstimatorMode.ORACLE:
+        norm = spectral_norm(gain, estimate.norm_vector)
+        forgetting_rate = params.forgetting * (1.0 - norm / params.gain_bound)
+        update_gain_matrix(gain, prediction, forgetting_rate, period)
+    # theta_hat_dot = -P (Y^T r + W^T e_1); P is zero on the parameters not estimated.
+    drive = regressor.T @ sliding + prediction.T @ prediction_error
+    step = gain @ drive
+    for k in range(N_PARAMETERS):
+        theta_hat[k] -= period * step[k] * params.estimated[k]
+    return prediction_error

@@ -1,0 +1,143 @@
+"""One sample of any controller, compiled: :func:`controller_step`.
+
+It reads only the reference sample, the measured ``q`` and ``q_dot``, and the controller's own
+:class:`~prr_experiments.control.records.ControllerParams` and
+:class:`~prr_experiments.control.records.ControllerState`. It has no access to the plant: where
+it needs the pose it solves its own forward kinematics on the measured ``q``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from prr_experiments._jit import jit
+from prr_experiments.control.estimation import update_estimate
+from prr_experiments.control.laws import (
+    desired_joint_motion,
+    estimate_pose,
+    lyapunov_as_law,
+    pd_law,
+    printed_as_law,
+)
+from prr_experiments.control.records import ControlLaw, ControlStatus, EstimatorMode
+from prr_experiments.robot.dynamics import new_state_terms, regressor_into
+from prr_experiments.robot.geometry import N_PARAMETERS
+
+
+@jit
+def saturate(params, force, signals):
+    """Clip the motor torques to ``params.torque_limit`` and write the applied torques and
+    slider forces into ``signals``."""
+    ratio = params.transmission_ratio
+    for leg in range(3):
+        limit = params.torque_limit[leg]
+        torque = min(max(force[leg] / ratio, -limit), limit)
+        signals.torque[leg] = torque
+        signals.force[leg] = torque * ratio
+
+
+@jit
+def controller_step(params, state, reference, q, q_dot, signals):
+    """One sample of the controller: measurements in, motor torques out.
+
+    Parameters
+    ----------
+    params : ControllerParams
+        The controller's settings and model (read only).
+    state : ControllerState
+        What it keeps between samples; updated in place.
+    reference : ReferenceSample
+        ``X_d, X_d_dot, X_d_ddot`` at this sample.
+    q, q_dot : ndarray, shape (3,)
+        Measured slider positions (m) and velocities (m/s).
+    signals : ControlSignals
+        Written: this sample's torques (after saturation) and diagnostic signals.
+
+    Returns
+    -------
+    ControlStatus
+        ``OK`` or the reason the step could not be computed (then ``signals`` is incomplete).
+    """
+    desired = new_state_terms()
+    reachable, q_d_dot, q_d_ddot = desired_joint_motion(params.geometry, reference, desired)
+    if not reachable:
+        return ControlStatus.REFERENCE_UNREACHABLE
+    measured = new_state_terms()
+    jac = np.empty((3, 3))
+    pose_status, pose_rate = estimate_pose(params, state.pose_estimate, q, q_dot, measured, jac)
+    if pose_status == 1:
+        return ControlStatus.FK_FAILED
+    if pose_status == 2:
+        return ControlStatus.SINGULAR
+
+    q_d = desired.q
+    tracking = q - q_d
+    tracking_rate = q_dot - q_d_dot
+    # eps = K_C (e_dot + J_P (J_P^-1 - J_Pd^-1) q_d_dot) = K_C (q_dot - J_P(q) X_d_dot)  (eq. 8)
+    synchronization = params.sync.K_C * (q_dot - jac @ reference.rate)
+    coupled = tracking.copy()
+    sliding = np.zeros(3)
+    regressor = np.zeros((3, N_PARAMETERS))
+    if params.law == ControlLaw.PD:
+        force = pd_law(params, reference, desired, tracking, tracking_rate)
+    else:
+        if params.law == ControlLaw.AS_LYAPUNOV:
+            coupled, ref_rate, ref_accel = lyapunov_as_law(
+                params,
+                state,
+                reference,
+                q_d_dot,
+                q_d_ddot,
+                jac,
+                measured.jacobian_rate,
+                tracking,
+                tracking_rate,
+                synchronization,
+            )
+        else:
+            coupled, ref_rate, ref_accel = printed_as_law(
+                params,
+                state,
+                reference,
+                q_d_dot,
+                q_d_ddot,
+                q_dot,
+                jac,
+                measured.jacobian_rate,
+                tracking,
+                tracking_rate,
+                synchronization,
+            )
+        sliding = q_dot - ref_rate  # r (eq. 12, first line)
+        regressor_into(measured, ref_rate, ref_accel, regressor)
+        force = (
+            regressor @ state.estimator.theta_hat
+            - params.sync.K_r * sliding
+            - params.sync.K_e * coupled
+        )  # eq. 15
+    saturate(params, force, signals)
+    for leg in range(3):
+        signals.q_desired[leg] = q_d[leg]
+        signals.q_dot_desired[leg] = q_d_dot[leg]
+        signals.tracking_error[leg] = tracking[leg]
+        signals.synchronization_error[leg] = synchronization[leg]
+        signals.coupled_error[leg] = coupled[leg]
+        signals.sliding_variable[leg] = sliding[leg]
+        signals.pose_estimate[leg] = state.pose_estimate[leg]
+        signals.prediction_error[leg] = 0.0
+    if params.law != ControlLaw.PD and params.estimator.mode != EstimatorMode.NONE:
+        prediction_error = update_estimate(
+            params.estimator,
+            params.period,
+            state.samples[0] == 0,
+            state.estimator,
+            measured,
+            pose_rate,
+            regressor,
+            sliding,
+            state.applied_force,
+        )
+        signals.prediction_error[:] = prediction_error
+    state.applied_force[:] = signals.force
+    state.samples[0] += 1
+    return ControlStatus.OK

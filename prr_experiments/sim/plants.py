@@ -1,0 +1,140 @@
+"""Plants advanced from Python one control period at a time, and the loop that drives them.
+
+Every plant has the same interface (:class:`Plant`): its platform state, its true slider state,
+and ``advance(k, force)`` holding the slider forces ``force`` (N) over the period that starts at
+sample ``k``. Three implement it: :class:`ModelPlant` (our compiled model, fixed-step RK4: the
+same arithmetic as the compiled loop, which is its fast path), :class:`ScipyPlant` (our model
+integrated by DOP853, the reference integrator) and
+:class:`prr_experiments.mujoco.plant.MujocoPlant` (the same mechanism built in MuJoCo). Each
+takes the run's :class:`~prr_experiments.sim.records.PayloadSchedule`.
+:func:`run_stepped_loop` runs any of them through the same compiled
+:func:`~prr_experiments.sim.loop.control_sample` as the compiled loop.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from prr_experiments.control.records import ControlStatus
+from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
+from prr_experiments.robot.kinematics import STATUS_OK
+from prr_experiments.sim.loop import control_sample, joint_state_into, rk4_period_into, theta_at
+from prr_experiments.sim.records import LoopOutcome, PlantDetail, PlantModel, RunStatus
+
+
+class Plant(Protocol):
+    """What the stepped loop needs of a plant."""
+
+    def platform_state(self) -> np.ndarray:
+        """``(X, X_dot)`` now, shape (6,)."""
+
+    def joint_state(self) -> np.ndarray:
+        """The true ``(q, q_dot)`` now, shape (6,): what the sensors measure."""
+
+    def advance(self, k: int, force: np.ndarray) -> bool:
+        """Hold slider forces ``force`` (N) over the period from sample ``k``; False if the
+        plant left the reachable workspace."""
+
+
+class ModelPlant:
+    """Our compiled model, ``substeps`` fixed RK4 steps per period."""
+
+    def __init__(self, model: PlantModel, initial_state, period: float, substeps: int):
+        self.model, self.period, self.substeps = model, period, substeps
+        self.state = np.array(initial_state, dtype=float)
+        self._terms = new_state_terms()
+        self._joints = np.empty(6)
+
+    def platform_state(self) -> np.ndarray:
+        return self.state
+
+    def joint_state(self) -> np.ndarray:
+        joint_state_into(self.model.geometry, self.state, self._joints)
+        return self._joints
+
+    def advance(self, k: int, force: np.ndarray) -> bool:
+        status = rk4_period_into(
+            self.model.geometry,
+            theta_at(self.model.payload, k),
+            np.ascontiguousarray(force, dtype=float),
+            self.state,
+            self.period,
+            self.substeps,
+            self._terms,
+        )
+        return status == STATUS_OK
+
+
+class _LeftWorkspace(Exception):
+    pass
+
+
+class ScipyPlant(ModelPlant):
+    """Our model integrated by DOP853 across each period (the reference integrator)."""
+
+    def __init__(self, model: PlantModel, initial_state, period: float, rtol: float, atol: float):
+        super().__init__(model, initial_state, period, 1)
+        self.rtol, self.atol = rtol, atol
+        self._scratch = np.empty((4, 3, 3))
+        self._derivative = np.empty(6)
+
+    def advance(self, k: int, force: np.ndarray) -> bool:
+        theta = theta_at(self.model.payload, k)
+        force = np.array(force, dtype=float)
+
+        def rhs(_t, y):
+            code = plant_derivative_into(
+                self.model.geometry,
+                theta,
+                np.ascontiguousarray(y),
+                force,
+                self._terms,
+                self._scratch,
+                self._derivative,
+            )
+            if code != STATUS_OK:
+                raise _LeftWorkspace
+            return self._derivative.copy()
+
+        try:
+            solution = solve_ivp(
+                rhs, (0.0, self.period), self.state, method="DOP853", rtol=self.rtol, atol=self.atol
+            )
+        except _LeftWorkspace:
+            return False
+        self.state = np.ascontiguousarray(solution.y[:, -1])
+        return True
+
+
+def run_stepped_loop(
+    plant: Plant, plant_model: PlantModel, sensor, params, state, references, log
+) -> LoopOutcome:
+    """The loop of :func:`prr_experiments.sim.loop.run_closed_loop`, for any :class:`Plant`.
+
+    ``plant_model`` supplies the health checks (geometry and limits) of the platform state.
+    """
+    n = references.pose.shape[0]
+    for k in range(n):
+        status, detail, control, leg = control_sample(
+            k,
+            plant_model,
+            np.ascontiguousarray(plant.platform_state()),
+            np.ascontiguousarray(plant.joint_state()),
+            sensor,
+            params,
+            state,
+            references,
+            log,
+        )
+        if status != RunStatus.COMPLETED:
+            return LoopOutcome(status, k, detail, control, leg)
+        if k == n - 1:
+            break
+        if not plant.advance(k, log.signals.force[k]):
+            return LoopOutcome(
+                RunStatus.LEFT_WORKSPACE, k + 1, PlantDetail.UNREACHABLE, ControlStatus.OK, -1
+            )
+    return LoopOutcome(RunStatus.COMPLETED, n, PlantDetail.NONE, ControlStatus.OK, -1)

@@ -1,0 +1,240 @@
+"""Validate and assemble everything a run needs, once: :func:`prepare_run` -> :class:`RunSetup`.
+
+Everything that can be wrong with the combination of robot, controller, trajectory, settings
+and payload is found here, before anything is simulated, and raised as :class:`RunSetupError`
+naming the setting at fault. The records it builds are the run's own: the controller is never
+written (its oracle parameters and the torque limit go into a run-specific copy of its
+parameters).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from prr_experiments.control import Controller
+from prr_experiments.control.records import ControllerParams, EstimatorMode
+from prr_experiments.robot import PRRRobot
+from prr_experiments.robot.model import _format_pose
+from prr_experiments.sim.loop import first_bad_pose
+from prr_experiments.sim.records import (
+    HealthLimits,
+    PayloadSchedule,
+    PlantDetail,
+    PlantModel,
+    References,
+    SensorModel,
+)
+from prr_experiments.sim.settings import PayloadSettings, SimSettings
+from prr_experiments.trajectories import TrajectoryError
+
+DETAIL_TEXT = {
+    PlantDetail.NOT_FINITE: "the state is no longer finite",
+    PlantDetail.TOO_FAST: "the platform speed exceeds sim.divergence_speed",
+    PlantDetail.UNREACHABLE: "leg {leg} cannot reach the platform",
+    PlantDetail.STROKE: "slider {leg} left its stroke",
+    PlantDetail.GUIDE: "link {leg} is nearly perpendicular to its guide (type i singularity)",
+    PlantDetail.PLATFORM: "the platform is at a type ii singularity",
+}
+
+
+def detail_text(detail: int, leg: int) -> str:
+    """Words for a plant failure; ``leg`` is 0-based, -1 when no single leg is known."""
+    if detail == PlantDetail.UNREACHABLE and leg < 0:
+        return "a leg can no longer reach the platform (during the plant's integration)"
+    return DETAIL_TEXT[PlantDetail(detail)].format(leg=leg + 1)
+
+
+class RunSetupError(ValueError):
+    """A run that cannot start; ``key`` names the setting at fault (``trajectory``,
+    ``sim.initial_offset``, ``sim.control_rate``)."""
+
+    def __init__(self, key: str, message: str):
+        super().__init__(message)
+        self.key = key
+
+
+class UnusableTrajectoryError(RunSetupError, TrajectoryError):
+    """The reference leaves the usable workspace (key ``trajectory``)."""
+
+
+def sample_times(duration: float, control_rate: float) -> np.ndarray:
+    """Control sample times ``k / control_rate`` covering ``[0, duration]``."""
+    count = int(math.floor(duration * control_rate + 1e-9)) + 1
+    return np.arange(count) / control_rate
+
+
+def reference_samples(trajectory, times: np.ndarray) -> np.ndarray:
+    """``(X_d, X_d_dot, X_d_ddot)`` at ``times`` as one (n, 9) array."""
+    return np.ascontiguousarray(np.hstack(trajectory.evaluate(times)))
+
+
+def plant_model(robot: PRRRobot, settings: SimSettings, payload: PayloadSchedule) -> PlantModel:
+    """The compiled plant of ``robot`` with the run's true parameters and health limits."""
+    limits = HealthLimits(
+        float(robot.guide_singularity_threshold),
+        float(robot.platform_singularity_threshold),
+        float(settings.divergence_speed),
+    )
+    return PlantModel(robot.geometry_record, payload, limits)
+
+
+def payload_schedule(robot: PRRRobot, payload: PayloadSettings, period: float) -> PayloadSchedule:
+    """The plant's true parameters over the run (the one place a payload is applied)."""
+    loaded = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
+    if payload.step_time is None:
+        return PayloadSchedule(loaded, loaded, 0)
+    step_index = int(math.ceil(payload.step_time / period - 1e-9))
+    return PayloadSchedule(robot.theta, loaded, step_index)
+
+
+def check_reference(robot: PRRRobot, settings: SimSettings, times, references) -> None:
+    """Raise :class:`TrajectoryError` naming the first sample's time and pose that is unusable."""
+    model = plant_model(robot, settings, PayloadSchedule(robot.theta, robot.theta, 0))
+    index, status, detail, leg = first_bad_pose(model, np.ascontiguousarray(references[:, :3]))
+    if index >= 0:
+        try:
+            robot.check_pose(references[index, :3])
+            why = detail_text(detail, leg)
+        except ValueError as error:
+            why = str(error)
+        raise TrajectoryError(
+            f"trajectory is not usable at t = {times[index]:.6g} s, pose "
+            f"{_format_pose(references[index, :3])}: {why}"
+        )
+
+
+def sensor_model(settings: SimSettings, robot: PRRRobot, n: int) -> SensorModel:
+    """The sensors of ``settings.sensor`` over ``n`` samples, noise drawn from its seed."""
+    sensor = settings.sensor
+    rng = np.random.default_rng(sensor.seed)
+    position_noise = np.zeros((n, 3))
+    velocity_noise = np.zeros((n, 3))
+    if sensor.position_noise > 0:
+        position_noise[:] = sensor.position_noise * rng.standard_normal((n, 3))
+    if sensor.velocity_noise > 0:
+        velocity_noise[:] = sensor.velocity_noise * rng.standard_normal((n, 3))
+    resolution = (
+        robot.parameters.screw_lead / sensor.encoder_counts if sensor.encoder_counts else 0.0
+    )
+    return SensorModel(
+        float(resolution), sensor.velocity == "difference", position_noise, velocity_noise
+    )
+
+
+@dataclass(frozen=True)
+class RunSetup:
+    """A validated run, ready for :func:`prr_experiments.sim.simulate.execute`.
+
+    Attributes
+    ----------
+    robot, controller, settings, payload
+        What the run was prepared from (never modified).
+    times : ndarray, shape (n,)
+        Control sample times (s).
+    reference_array : ndarray, shape (n, 9)
+        ``X_d, X_d_dot, X_d_ddot`` at the samples.
+    references : References
+        The same, as the compiled loop reads it.
+    plant : PlantModel
+        The plant: geometry, the true parameters over the run, health limits.
+    sensor : SensorModel
+    params : ControllerParams
+        The controller's parameters for this run (torque limit of ``settings`` applied; the
+        oracle's true parameters filled in).
+    initial_state : ndarray, shape (6,)
+        The plant's ``(X, X_dot)`` at the first sample.
+    """
+
+    robot: PRRRobot
+    controller: Controller
+    settings: SimSettings
+    payload: PayloadSettings
+    times: np.ndarray
+    reference_array: np.ndarray
+    references: References
+    plant: PlantModel
+    sensor: SensorModel
+    params: ControllerParams
+    initial_state: np.ndarray
+
+    @property
+    def theta_true(self) -> np.ndarray:
+        """The plant's parameters after any payload step (6,)."""
+        return self.plant.payload.theta_after
+
+
+def prepare_run(
+    robot: PRRRobot,
+    controller: Controller,
+    trajectory,
+    settings: SimSettings | None = None,
+    payload: PayloadSettings | None = None,
+) -> RunSetup:
+    """Check and assemble one run (nothing is simulated).
+
+    Raises
+    ------
+    RunSetupError
+        The controller's period does not match ``settings.control_rate``; the reference leaves
+        the usable workspace (``key`` ``"trajectory"``); the initial offset starts the plant at
+        an unusable pose.
+    """
+    settings = SimSettings() if settings is None else settings
+    payload = PayloadSettings() if payload is None else payload
+    period = settings.control_period
+    if not math.isclose(controller.control_period, period, rel_tol=1e-12):
+        raise RunSetupError(
+            "sim.control_rate",
+            f"controller period {controller.control_period:g} s does not match "
+            f"sim.control_rate = {settings.control_rate:g} Hz",
+        )
+    times = sample_times(settings.run_duration(trajectory), settings.control_rate)
+    reference_array = reference_samples(trajectory, times)
+    try:
+        check_reference(robot, settings, times, reference_array)
+    except TrajectoryError as error:
+        raise UnusableTrajectoryError("trajectory", str(error)) from error
+    initial_state = np.concatenate([reference_array[0, :3], reference_array[0, 3:6]])
+    if any(settings.initial_offset):
+        initial_state[:3] += settings.initial_offset
+        initial_state[3:] = 0.0  # at rest, off the reference
+        try:
+            robot.check_pose(initial_state[:3])
+        except ValueError as error:
+            raise RunSetupError(
+                "sim.initial_offset",
+                f"sim.initial_offset = {list(settings.initial_offset)} is not allowed: the plant "
+                f"would start at an unusable pose: {error}",
+            ) from error
+    schedule = payload_schedule(robot, payload, period)
+    params = controller.params
+    if settings.torque_limit is not None:
+        params = params._replace(
+            torque_limit=np.minimum(params.torque_limit, settings.torque_limit)
+        )
+    if params.estimator.mode == EstimatorMode.ORACLE:
+        # Simulation only: the oracle estimator is given the plant's true parameters.
+        params = params._replace(
+            estimator=params.estimator._replace(theta_true=schedule.theta_after.copy())
+        )
+    references = References(
+        np.ascontiguousarray(reference_array[:, 0:3]),
+        np.ascontiguousarray(reference_array[:, 3:6]),
+        np.ascontiguousarray(reference_array[:, 6:9]),
+    )
+    return RunSetup(
+        robot=robot,
+        controller=controller,
+        settings=settings,
+        payload=payload,
+        times=times,
+        reference_array=reference_array,
+        references=references,
+        plant=plant_model(robot, settings, schedule),
+        sensor=sensor_model(settings, robot, times.size),
+        params=params,
+        initial_state=initial_state,
+    )
