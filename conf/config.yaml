@@ -47,7 +47,7 @@ hydra:
     footer: |
       Examples:
         prr-run controller=pd sim.control_rate=20000
-        prr-run payload=one_kg estimator.prediction=oracle
+        prr-run payload=one_kg estimator=oracle
         prr-run --multirun controller=as,adaptive,pd sim.control_rate=5000,10000,20000
       Outputs go to outputs/runs/<timestamp>_<controller>/ (sweeps: outputs/sweeps/...).
       Powered by Hydra (https://hydra.cc); use --hydra-help for Hydra's own options.
@@ -56,7 +56,8 @@ hydra:
       == Config groups ==
       Choose one option of each group (group=option):
 
-      $APP_CONFIG_GROUPS
+      ${prr_config_groups:}
+
       == Config ==
       Override anything (key=value), e.g. controller.K_r=20:
 

@@ -12,20 +12,34 @@ from dataclasses import dataclass
 from omegaconf import DictConfig
 
 from prr_experiments.config.build import (
-    BuiltExperiment,
     ConfigError,
     build_controller,
     build_payload,
     build_robot,
     build_sim,
     build_trajectory,
+    check_config,
 )
+from prr_experiments.control import Controller
 from prr_experiments.metrics import run_metrics
+from prr_experiments.robot import PRRRobot
 from prr_experiments.sim import RunSetupError, SimulationResult, execute, prepare_run
 from prr_experiments.sim.setup import reference_samples, sample_times
 
 #: Reference sampling rate (Hz) for scaling the estimator's P(0) by regressor column RMS.
 SCALING_RATE = 2_000.0
+
+
+@dataclass(frozen=True)
+class BuiltExperiment:
+    """Everything one run needs, built and checked (``setup`` is ready to execute)."""
+
+    robot: PRRRobot
+    trajectory: object
+    controller: Controller
+    settings: SimSettings
+    payload: PayloadSettings
+    setup: RunSetup
 
 
 @dataclass
@@ -39,6 +53,7 @@ class ExperimentOutcome:
 
 def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     """Build and check everything (raises :class:`ConfigError` before any simulation)."""
+    check_config(cfg)
     robot = build_robot(cfg.robot)
     payload = build_payload(cfg.payload)
     trajectory = build_trajectory(cfg.trajectory)
@@ -46,7 +61,8 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     duration = settings.run_duration(trajectory)
     true_theta = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
     scaling = None
-    if cfg.controller.name != "pd" and cfg.estimator.adapt and cfg.estimator.initial_gain is None:
+    adapts = cfg.estimator.mode != "none" and cfg.estimator.initial_gain is None
+    if "K_p" not in cfg.controller and adapts:
         scaling_times = sample_times(duration, min(SCALING_RATE, settings.control_rate))
         scaling = reference_samples(trajectory, scaling_times)
     controller = build_controller(
@@ -56,7 +72,7 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
         setup = prepare_run(robot, controller, trajectory, settings, payload)
     except RunSetupError as error:
         if error.key == "trajectory":
-            raise ConfigError(f"trajectory (kind {cfg.trajectory.kind!r}): {error}") from error
+            raise ConfigError(f"trajectory {cfg.trajectory.name!r}: {error}") from error
         raise ConfigError(str(error)) from error
     return BuiltExperiment(robot, trajectory, controller, settings, payload, setup)
 

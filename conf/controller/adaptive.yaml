@@ -1,8 +1,6 @@
 # Plain adaptive control: the A-S controller with Gamma = 0 (e* = e), so the only difference
-# from controller=as is the synchronization error.
-name: adaptive
-K_r: 18.0
-K_e: 50.4
-Gamma: 0.0
-Lambda: 0.04
-K_C: 1.0
+# from controller=as is the synchronization error. Same gains as controller=as; K_C only
+# scales the synchronization error eps that is logged for comparison.
+defaults:
+  - /schema/controller/adaptive@_here_
+  - _self_

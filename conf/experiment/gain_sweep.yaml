@@ -1,14 +1,15 @@
 # @package _global_
-# A-S over its synchronization gains Gamma and K_C, beside plain adaptive control (use with
-# --multirun). The adaptive runs ignore Gamma (it is 0 by definition) and K_C has no effect on
-# them; every A-S run is paired with the adaptive run at the same payload.
+# A-S over its synchronization gains Gamma and K_C (use with --multirun). Gamma = 0 is plain
+# adaptive control (the A-S law with e* = e, identical arithmetic), so every A-S run has its
+# plain-adaptive partner at the same payload and K_C inside one grid (K_C at Gamma = 0 only
+# scales the logged synchronization error).
 experiment_name: gain_sweep
 report:
   name: gain-sweep
 hydra:
   sweeper:
     params:
-      controller: as,adaptive
-      controller.Gamma: 0.25,0.5,1.03,2,4
+      controller: as
+      controller.Gamma: 0,0.25,0.5,1.03,2,4
       controller.K_C: 0.5,1,2
       payload: none,one_kg

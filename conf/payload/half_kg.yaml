@@ -1,6 +1,6 @@
-# Payload at the platform's centroid, in the true plant only: the controllers start from the
-# nominal (payload-free) parameters, which is the paper's parametric uncertainty.
+# A 0.5 kg payload at the platform's centroid from the start, in the true plant only.
+defaults:
+  - /schema/payload/payload@_here_
+  - _self_
 name: half_kg
-mass: 0.5         # kg
-inertia: 0.0     # kg m^2 about the centroid
-step_time: null  # s; null: present from the start
+mass: 0.5  # kg

@@ -1,6 +1,8 @@
-# Payload at the platform's centroid, in the true plant only: the controllers start from the
-# nominal (payload-free) parameters, which is the paper's parametric uncertainty.
+# No payload. Payloads sit at the platform's centroid, in the true plant only: the controllers
+# start from the nominal (payload-free) parameters, which is the paper's parametric
+# uncertainty. Keys: mass (kg), inertia (kg m^2 about the centroid), step_time (s; null:
+# present from the start).
+defaults:
+  - /schema/payload/payload@_here_
+  - _self_
 name: none
-mass: 0.0         # kg
-inertia: 0.0     # kg m^2 about the centroid
-step_time: null  # s; null: present from the start

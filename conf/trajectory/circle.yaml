@@ -1,10 +1,6 @@
-# Platform centre on a circle, phi fixed; quintic ramps in and out (rest to rest).
-name: circle
-kind: circle
-centre: [0.0, 0.0]
-radius: 0.01
-period: 0.2          # s per revolution at full speed
-orientation: 0.17453292519943295  # 10 deg
-revolutions: 2.0
-ramp_time: 0.05
-speed: 1.0
+# Platform centre on a circle, phi fixed; quintic ramps in and out (rest to rest): centre (m),
+# radius 10 mm, period 0.2 s per revolution at speed 1, orientation 10 deg, 2 revolutions,
+# ramp_time 0.05 s.
+defaults:
+  - /schema/trajectory/circle@_here_
+  - _self_

@@ -1,8 +1,7 @@
-# Rest-to-rest move between any two poses (x, y in m, phi in rad).
-name: point_to_point
-kind: point_to_point
-start: [0.0, 0.0, 0.17453292519943295]   # 10 deg
-end: [0.02, 0.01, 1.0471975511965976]    # 60 deg
-move_time: 0.02
-profile: quintic    # quintic | sinusoidal (eq. 25's shape)
-speed: 1.0
+# Rest-to-rest move between any two poses (x, y in m, phi in rad): start (default the paper's
+# (0, 0, 10 deg)), end (default (20 mm, 10 mm, 60 deg)), move_time (s, default 20 ms), profile
+# sinusoidal (eq. 25's shape) | quintic (here).
+defaults:
+  - /schema/trajectory/point_to_point@_here_
+  - _self_
+profile: quintic

@@ -1,10 +1,14 @@
-"""``prr-run``: the Hydra app. A thin wrapper: :func:`main` composes the config and calls
-:func:`run_job`, which calls :func:`prr_experiments.experiment.run_experiment`."""
+"""``prr-run``: the Hydra app. A thin wrapper: :func:`main` checks the command line, Hydra
+composes the config (:func:`hydra_main`), and :func:`run_job` calls
+:func:`prr_experiments.experiment.run_experiment`. Bad input of any kind, in the command line
+or in a config file, exits with status 2 and one line naming the key, the value and what is
+allowed."""
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
 import sys
 from pathlib import Path
@@ -14,6 +18,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
+from prr_experiments.cli.overrides import COMPOSITION_ERRORS, check_overrides, explain
 from prr_experiments.config.build import ConfigError
 from prr_experiments.config.schema import register_configs
 from prr_experiments.experiment import ExperimentOutcome, run_experiment
@@ -119,11 +124,42 @@ def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
 
 
 @hydra.main(version_base="1.3", config_path="pkg://prr_experiments.conf", config_name="config")
-def main(cfg: DictConfig) -> float:
-    """Entry point of ``prr-run`` (see ``prr-run --help``)."""
+def hydra_main(cfg: DictConfig) -> float:
+    """The Hydra task of ``prr-run``: one job of the composed config."""
     hydra_cfg = HydraConfig.get()
     OmegaConf.set_readonly(cfg, True)
     return run_job(cfg, Path(hydra_cfg.runtime.output_dir), hydra_cfg.mode == RunMode.MULTIRUN)
+
+
+def _fail(message: str) -> None:
+    print(f"prr-run: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def main() -> None:
+    """Entry point of ``prr-run`` (see ``prr-run --help``)."""
+    from hydra._internal.utils import get_args_parser
+
+    arguments, _ = get_args_parser().parse_known_args(sys.argv[1:])
+    try:
+        problem = check_overrides(list(arguments.overrides))
+    except COMPOSITION_ERRORS as error:
+        problem = explain(error)
+    if problem:
+        _fail(problem)
+    # Hydra prints composition errors itself and exits 1 unless HYDRA_FULL_ERROR is set; with
+    # it set they reach this function, which words them like every other bad input.
+    previous = os.environ.get("HYDRA_FULL_ERROR")
+    os.environ["HYDRA_FULL_ERROR"] = "1"
+    try:
+        hydra_main()
+    except COMPOSITION_ERRORS as error:
+        _fail(explain(error))
+    finally:
+        if previous is None:
+            os.environ.pop("HYDRA_FULL_ERROR", None)
+        else:
+            os.environ["HYDRA_FULL_ERROR"] = previous
 
 
 if __name__ == "__main__":

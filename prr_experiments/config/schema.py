@@ -1,17 +1,73 @@
-"""Dataclass schemas of every config group, registered in Hydra's ConfigStore.
+"""Dataclass schemas of every config group, one per option, registered in Hydra's ConfigStore.
 
 The primary config (``conf/config.yaml``) starts from :class:`ExperimentConfig`
-(``config_schema``), so every group file is merged into a typed node: an unknown key or a value
-of the wrong type is rejected by OmegaConf before anything runs. Value checks (positive masses,
-gains, ranges) happen when the objects are built (:mod:`prr_experiments.config.build`).
-All values are SI units (m, rad, kg, s, N, N*m).
+(``config_schema``). Each option's YAML names its schema in its defaults list
+(``- /schema/controller/pd@_here_``), as in Hydra's structured-config tutorial, and sets only
+what differs from it; so ``prr-run controller=pd --cfg job`` shows PD's keys and nothing else,
+and a key that is not in the option's schema is refused before anything runs. The default
+values are not written here: each is read from the Python object the option builds (the
+factory's signature or the settings dataclass), so every default lives in one place. Value
+checks happen when the objects are built (:mod:`prr_experiments.config.build`). All values are
+SI units (m, rad, kg, s, N, N*m).
+
+Lists of lists (``robot.guide_points``, ``trajectory.amplitudes``, ...) are typed ``list[Any]``
+because OmegaConf refuses integers in nested float lists; their shapes and element types are
+checked when they are built.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
+import math
 from dataclasses import dataclass, field
+from typing import Any
 
 from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING, OmegaConf
+
+from prr_experiments import trajectories as tr
+from prr_experiments.control import EstimatorSettings, as_controller, pd_controller
+from prr_experiments.robot import RobotGeometry, RobotParameters
+from prr_experiments.robot.model import PRRRobot
+from prr_experiments.sim.settings import PayloadSettings, SensorSettings, SimSettings
+
+
+def defaults_of(source) -> dict[str, Any]:
+    """Default values of a dataclass's fields or a function's keyword parameters."""
+    if dataclasses.is_dataclass(source):
+        out = {}
+        for item in dataclasses.fields(source):
+            if item.default is not dataclasses.MISSING:
+                out[item.name] = item.default
+            elif item.default_factory is not dataclasses.MISSING:
+                out[item.name] = item.default_factory()
+        return out
+    return {
+        name: parameter.default
+        for name, parameter in inspect.signature(source).parameters.items()
+        if parameter.default is not inspect.Parameter.empty
+    }
+
+
+def _list(value) -> Any:
+    """A dataclass default for a list-valued key (mutable defaults need a factory)."""
+    as_list = [list(row) if isinstance(row, tuple | list) else row for row in value]
+    return field(default_factory=lambda: [list(r) if isinstance(r, list) else r for r in as_list])
+
+
+_PARAMETERS = defaults_of(RobotParameters)
+_GEOMETRY = defaults_of(RobotGeometry.default)
+_ROBOT = defaults_of(PRRRobot)
+_PAYLOAD = defaults_of(PayloadSettings)
+_PD = defaults_of(pd_controller)
+_AS = defaults_of(as_controller)
+_ESTIMATOR = defaults_of(EstimatorSettings)
+_SIM = defaults_of(SimSettings)
+_SENSOR = defaults_of(SensorSettings)
+_POINT_TO_POINT = defaults_of(tr.PointToPoint)
+_CIRCLE = defaults_of(tr.Circle)
+_MULTISINE = defaults_of(tr.MultiSine)
 
 
 @dataclass
@@ -19,28 +75,28 @@ class RobotConfig:
     """Geometry (SPEC 3.1) and parameters (paper Table 1; SPEC 3.3 assumptions)."""
 
     name: str = "prr_default"
-    side: float = 0.1  # platform side a (m)
-    link_length: float = 0.2  # L (m)
-    guide_distance: float = 0.12  # preset: distance of the guides from the origin (m)
-    guide_angles: list[float] = field(
-        default_factory=lambda: [-1.5707963267948966, 0.5235987755982988, 2.6179938779914944]
-    )  # preset: t_i (rad) = -90, 30, 150 deg
+    side: float = _GEOMETRY["side"]  # platform side a (m)
+    link_length: float = _GEOMETRY["link_length"]  # L (m)
+    guide_distance: float = _GEOMETRY["guide_distance"]  # preset: guides' distance (m)
+    guide_angles: list[float] = _list(
+        [math.radians(angle) for angle in _GEOMETRY["guide_angles_deg"]]
+    )  # preset: t_i (rad)
     # Explicit layout (each 3 rows of 2 values, m); null keeps the preset's.
-    guide_points: list[list[float]] | None = None
-    guide_directions: list[list[float]] | None = None
-    platform_joints: list[list[float]] | None = None
-    branches: list[float] = field(default_factory=lambda: [1.0, 1.0, 1.0])
-    stroke_limits: list[list[float]] | None = None  # [[min, max]] * 3 (m); null for none
-    platform_mass: float = 2.5
+    guide_points: list[Any] | None = None
+    guide_directions: list[Any] | None = None
+    platform_joints: list[Any] | None = None
+    branches: list[float] = _list([1.0, 1.0, 1.0])
+    stroke_limits: list[Any] | None = None  # [[min, max]] * 3 (m); null for none
+    platform_mass: float = _PARAMETERS["platform_mass"]
     platform_inertia: float | None = None  # null: m_P a^2 / 12 (uniform plate, assumption)
-    link_mass: float = 0.2
+    link_mass: float = _PARAMETERS["link_mass"]
     link_inertia: float | None = None  # null: m L^2 / 12 (slender rod, assumption)
-    slider_mass: float = 0.2
-    motor_inertia: float = 2.0e-5
-    screw_lead: float = 0.006
-    viscous_friction: float = 1.3e-4
-    guide_singularity_threshold: float = 0.05
-    platform_singularity_threshold: float = 0.05
+    slider_mass: float = _PARAMETERS["slider_mass"]
+    motor_inertia: float = _PARAMETERS["motor_inertia"]
+    screw_lead: float = _PARAMETERS["screw_lead"]
+    viscous_friction: float = _PARAMETERS["viscous_friction"]
+    guide_singularity_threshold: float = _ROBOT["guide_singularity_threshold"]
+    platform_singularity_threshold: float = _ROBOT["platform_singularity_threshold"]
 
 
 @dataclass
@@ -48,58 +104,112 @@ class PayloadConfig:
     """A payload at the platform's centroid, in the true plant only."""
 
     name: str = "none"
-    mass: float = 0.0  # kg
-    inertia: float = 0.0  # kg m^2 about the centroid
-    step_time: float | None = None  # s; null: present from the start
+    mass: float = _PAYLOAD["mass"]  # kg
+    inertia: float = _PAYLOAD["inertia"]  # kg m^2 about the centroid
+    step_time: float | None = _PAYLOAD["step_time"]  # s; null: present from the start
 
 
+# ---------------------------------------------------------------------------- trajectories
 @dataclass
 class TrajectoryConfig:
-    """Desired platform motion (SPEC 4). ``kind`` picks which of the fields below are used."""
+    """Base of every trajectory option (SPEC 4)."""
 
-    name: str = "paper"
-    kind: str = "paper"  # paper | paper_eq25_literal | point_to_point | circle | multisine
+    name: str = MISSING
     speed: float = 1.0  # time scaling: 0.5 runs twice as slowly
-    # point_to_point
-    start: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.17453292519943295])
-    end: list[float] = field(default_factory=lambda: [0.02, 0.01, 1.0471975511965976])
-    move_time: float = 0.02
-    profile: str = "sinusoidal"  # sinusoidal (eq. 25) | quintic
-    # circle
-    centre: list[float] = field(default_factory=lambda: [0.0, 0.0])
-    radius: float = 0.01
-    period: float = 0.2
-    orientation: float = 0.17453292519943295
-    revolutions: float = 2.0
-    ramp_time: float = 0.05
-    # multisine
-    multisine_centre: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.17453292519943295])
-    amplitudes: list[list[float]] = field(
-        default_factory=lambda: [[0.006, 0.003], [0.006, 0.003], [0.20943951, 0.10471976]]
-    )
-    harmonics: list[list[float]] = field(
-        default_factory=lambda: [[1.0, 3.0], [2.0, 5.0], [1.5, 4.0]]
-    )
-    base_frequency: float = 2.0
-    duration: float = 10.0
 
 
 @dataclass
+class PaperTrajectoryConfig(TrajectoryConfig):
+    """The paper's move, 50-degree reading of eq. 25."""
+
+    name: str = "paper"
+
+
+@dataclass
+class PaperLiteralTrajectoryConfig(TrajectoryConfig):
+    """Eq. 25 exactly as printed (phi ends at 70 deg)."""
+
+    name: str = "paper_eq25_literal"
+
+
+@dataclass
+class PointToPointConfig(TrajectoryConfig):
+    """Rest-to-rest move between two poses (x, y in m, phi in rad)."""
+
+    name: str = "point_to_point"
+    start: list[float] = _list(_POINT_TO_POINT["start"])
+    end: list[float] = _list(_POINT_TO_POINT["end"])
+    move_time: float = _POINT_TO_POINT["move_time"]  # s
+    profile: str = _POINT_TO_POINT["profile"]  # sinusoidal (eq. 25) | quintic
+
+
+@dataclass
+class CircleConfig(TrajectoryConfig):
+    """The platform centre on a circle, phi fixed, quintic ramps in and out."""
+
+    name: str = "circle"
+    centre: list[float] = _list(_CIRCLE["centre"])  # m
+    radius: float = _CIRCLE["radius"]  # m
+    period: float = _CIRCLE["period"]  # s per revolution at speed 1
+    orientation: float = _CIRCLE["orientation"]  # rad
+    revolutions: float = _CIRCLE["revolutions"]
+    ramp_time: float = _CIRCLE["ramp_time"]  # s
+
+
+@dataclass
+class MultiSineConfig(TrajectoryConfig):
+    """A persistently exciting multi-sine about ``centre``."""
+
+    name: str = "multisine"
+    centre: list[float] = _list(_MULTISINE["centre"])  # m, m, rad
+    amplitudes: list[Any] = _list(_MULTISINE["amplitudes"])  # one list per axis (m, m, rad)
+    harmonics: list[Any] = _list(_MULTISINE["harmonics"])  # one list per axis
+    base_frequency: float = _MULTISINE["base_frequency"]  # Hz
+    duration: float = _MULTISINE["duration_s"]  # s
+
+
+# ---------------------------------------------------------------------------- controllers
+@dataclass
 class ControllerConfig:
-    """One of ``as``, ``adaptive`` (A-S with Gamma = 0) and ``pd`` (SPEC 5)."""
+    """Base of every controller option (SPEC 5)."""
+
+    name: str = MISSING
+
+
+@dataclass
+class ASConfig(ControllerConfig):
+    """Adaptive synchronization, paper eqs. 8-15 (gains: the paper's; K_C: identity)."""
 
     name: str = "as"
-    K_r: float = 18.0  # paper
-    K_e: float = 50.4  # paper
-    Gamma: float = 1.03  # paper
-    Lambda: float = 0.04  # paper
-    K_C: float = 1.0  # not in the paper: identity
-    variant: str = "printed"  # printed (eqs. 10-12 as printed) | lyapunov (docs/controllers.md)
-    accel_estimate: str = "desired"  # q_ddot in u_dot: desired | filtered_difference
-    accel_filter_rate: float = 10_000.0  # rad/s, filtered_difference only
-    K_p: float = 2.0e5  # pd (N/m)
-    K_d: float = 2.0e3  # pd (N s/m)
-    feedforward: bool = True  # pd: add the nominal inverse dynamics of the reference
+    K_r: float = _AS["K_r"]  # N s/m
+    K_e: float = _AS["K_e"]  # N/m
+    Gamma: float = _AS["Gamma"]  # s; 0 makes it plain adaptive control
+    Lambda: float = _AS["Lambda"]  # 1/s
+    K_C: float = _AS["K_C"]
+    variant: str = _AS["variant"]  # printed | lyapunov
+    accel_estimate: str = _AS["accel_estimate"]  # q_ddot in u_dot: desired | filtered_difference
+    accel_filter_rate: float = _AS["accel_filter_rate"]  # rad/s, filtered_difference only
+
+
+@dataclass
+class AdaptiveConfig(ControllerConfig):
+    """Plain adaptive control: A-S with Gamma = 0 (K_C only scales the logged eps)."""
+
+    name: str = "adaptive"
+    K_r: float = _AS["K_r"]
+    K_e: float = _AS["K_e"]
+    Lambda: float = _AS["Lambda"]
+    K_C: float = _AS["K_C"]
+
+
+@dataclass
+class PDConfig(ControllerConfig):
+    """Joint-space PD with nominal feedforward (our baseline, not the paper's)."""
+
+    name: str = "pd"
+    K_p: float = _PD["K_p"]  # N/m
+    K_d: float = _PD["K_d"]  # N s/m
+    feedforward: bool = _PD["feedforward"]
 
 
 @dataclass
@@ -107,25 +217,22 @@ class EstimatorConfig:
     """BGF composite estimator (SPEC 5.3); the paper gives none of these values."""
 
     name: str = "composite"
-    adapt: bool = True  # false: estimator none, theta_hat stays nominal
-    prediction: str = "composite"  # composite | oracle (simulation only) | none (gradient)
-    estimated: list[str] = field(
-        default_factory=lambda: ["platform_mass", "platform_inertia", "slider_effective_mass"]
-    )
-    filter_rate: float = 100.0  # lambda_f (1/s)
-    forgetting: float = 0.5  # lambda_0 (1/s)
-    adaptation_rate: float = 20.0  # P_kk(0) = rate / rms_k^2 (1/s)
-    gain_bound_ratio: float = 10.0  # k_0 = ratio * ||P(0)||
+    mode: str = _ESTIMATOR["mode"]  # composite | gradient | oracle (simulation only) | none
+    estimated: list[str] = _list(_ESTIMATOR["estimated"])
+    filter_rate: float = _ESTIMATOR["filter_rate"]  # lambda_f (1/s)
+    forgetting: float = _ESTIMATOR["forgetting"]  # lambda_0 (1/s)
+    adaptation_rate: float = _ESTIMATOR["adaptation_rate"]  # P_kk(0) = rate / rms_k^2 (1/s)
+    gain_bound_ratio: float = _ESTIMATOR["gain_bound_ratio"]  # k_0 = ratio * ||P(0)||
     initial_gain: list[float] | None = None  # explicit diag P(0), six values
 
 
 @dataclass
 class SensorConfig:
-    position_noise: float = 0.0  # m
-    velocity_noise: float = 0.0  # m/s
-    encoder_counts: int = 0  # per motor revolution; 0: no quantization
-    velocity: str = "exact"  # exact | difference
-    seed: int = 0
+    position_noise: float = _SENSOR["position_noise"]  # m
+    velocity_noise: float = _SENSOR["velocity_noise"]  # m/s
+    encoder_counts: int = _SENSOR["encoder_counts"]  # per motor revolution; 0: none
+    velocity: str = _SENSOR["velocity"]  # exact | difference
+    seed: int = _SENSOR["seed"]
 
 
 @dataclass
@@ -133,15 +240,17 @@ class SimConfig:
     """Sampled-data closed loop (SPEC 6)."""
 
     name: str = "default"
-    control_rate: float = 10_000.0  # Hz
-    substeps: int = 10  # RK4 steps per control period
-    integrator: str = "rk4"  # rk4 | scipy (adaptive reference, slow)
-    settle_time: float = 0.010  # s after the trajectory's end
-    duration: float | None = None  # s; overrides trajectory end + settle_time
-    torque_limit: float | None = None  # N*m
-    divergence_speed: float = 100.0  # m/s
-    plant: str = "model"  # model (ours) | mujoco (the same mechanism in MuJoCo; optional extra)
-    initial_offset: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, m, rad
+    control_rate: float = _SIM["control_rate"]  # Hz
+    substeps: int = _SIM["substeps"]  # RK4 steps per control period
+    integrator: str = _SIM["integrator"]  # rk4 | scipy (adaptive reference, slow)
+    settle_time: float = _SIM["settle_time"]  # s after the trajectory's end
+    duration: float | None = _SIM["duration"]  # s; overrides trajectory end + settle_time
+    torque_limit: float | None = _SIM["torque_limit"]  # N*m
+    divergence_speed: float = _SIM["divergence_speed"]  # m/s
+    plant: str = _SIM["plant"]  # model (ours) | mujoco (optional extra)
+    initial_offset: list[float] = _list(_SIM["initial_offset"])  # m, m, rad
+    rtol: float = _SIM["rtol"]  # integrator scipy only
+    atol: float = _SIM["atol"]  # integrator scipy only
     sensor: SensorConfig = field(default_factory=SensorConfig)
 
 
@@ -164,12 +273,12 @@ class ReportConfig:
 class ExperimentConfig:
     """The whole run: one node per config group plus outputs and the sweep objective."""
 
-    robot: RobotConfig = field(default_factory=RobotConfig)
-    payload: PayloadConfig = field(default_factory=PayloadConfig)
-    trajectory: TrajectoryConfig = field(default_factory=TrajectoryConfig)
-    controller: ControllerConfig = field(default_factory=ControllerConfig)
-    estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
-    sim: SimConfig = field(default_factory=SimConfig)
+    robot: RobotConfig = MISSING
+    payload: PayloadConfig = MISSING
+    trajectory: TrajectoryConfig = MISSING
+    controller: ControllerConfig = MISSING
+    estimator: EstimatorConfig = MISSING
+    sim: SimConfig = MISSING
     output: OutputConfig = field(default_factory=OutputConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
     experiment_name: str = "paper"
@@ -177,6 +286,52 @@ class ExperimentConfig:
     objective: str = "position_err_rms_mm"  # metric returned to sweepers
 
 
+#: The schema of each option of each group (the YAML of option ``o`` in group ``g`` names
+#: ``/schema/g/o``). Options a user adds with ``--config-dir`` name one of these.
+OPTION_SCHEMAS: dict[str, dict[str, type]] = {
+    "robot": {"prr_default": RobotConfig},
+    "payload": {"payload": PayloadConfig},
+    "trajectory": {
+        "paper": PaperTrajectoryConfig,
+        "paper_eq25_literal": PaperLiteralTrajectoryConfig,
+        "point_to_point": PointToPointConfig,
+        "circle": CircleConfig,
+        "multisine": MultiSineConfig,
+    },
+    "controller": {"as": ASConfig, "adaptive": AdaptiveConfig, "pd": PDConfig},
+    "estimator": {"estimator": EstimatorConfig},
+    "sim": {"sim": SimConfig},
+}
+
+#: Top-level nodes that are not config groups but have a schema of their own.
+NODE_SCHEMAS: dict[str, type] = {"output": OutputConfig, "report": ReportConfig}
+
+
+def _app_config_groups() -> str:
+    """``prr-run --help``'s list of groups and their options, without the ``schema/`` groups
+    (which options name in their defaults; they are not options to choose)."""
+    from hydra.core.global_hydra import GlobalHydra
+
+    hydra = GlobalHydra.instance().hydra
+    if hydra is None:
+        return ""
+    loader = hydra.config_loader
+    groups = [
+        group
+        for group in hydra.list_all_config_groups()
+        if not group.startswith(("hydra", "schema"))
+    ]
+    return "\n".join(
+        f"{group}: {', '.join(sorted(loader.get_group_options(group)))}" for group in sorted(groups)
+    )
+
+
 def register_configs() -> None:
-    """Register the schema as ``config_schema`` (idempotent)."""
-    ConfigStore.instance().store(name="config_schema", node=ExperimentConfig)
+    """Register the primary schema as ``config_schema``, every option's schema as
+    ``schema/<group>/<option>`` and the help's group lister (idempotent)."""
+    OmegaConf.register_new_resolver("prr_config_groups", _app_config_groups, replace=True)
+    store = ConfigStore.instance()
+    store.store(name="config_schema", node=ExperimentConfig)
+    for group, options in OPTION_SCHEMAS.items():
+        for option, schema in options.items():
+            store.store(group=f"schema/{group}", name=option, node=schema)

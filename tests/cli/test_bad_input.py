@@ -1,29 +1,40 @@
 """SPEC 11: each kind of bad input exits non-zero with a message naming key, value and what
 is allowed, and leaves no output that looks like success."""
 
+import json
+
 import pytest
 
 CASES = [
     # (overrides, exit code, fragments the message must contain)
-    (["controller=foo"], 1, ["Could not find 'controller/foo'", "Available options", "pd"]),
-    (["trajectory=spiral"], 1, ["Could not find 'trajectory/spiral'", "paper_eq25_literal"]),
-    (["robot.platform_mass=-1"], 2, ["robot.platform_mass = -1.0", "> 0"]),
-    (["robot.link_mass=0"], 2, ["robot.link_mass = 0.0", "> 0"]),
-    (["robot.link_length=-0.2"], 2, ["robot.link_length = -0.2", "> 0"]),
-    (["robot.screw_lead=0"], 2, ["robot.screw_lead = 0.0", "> 0"]),
-    (["robot.platform_mass=heavy"], 1, ["robot.platform_mass", "heavy", "Float"]),
-    (["controller.K_r=-2"], 2, ["controller.K_r = -2.0", "> 0"]),
-    (["controller.Lambda=0"], 2, ["controller.Lambda = 0.0", "> 0"]),
-    (["controller=pd", "controller.K_d=0"], 2, ["controller.K_d = 0.0", "> 0"]),
-    (["controller.Gamma=-1"], 2, ["controller.Gamma = -1.0", "> 0"]),
+    (["controller=foo"], 2, ["controller=foo is not an option", "allowed: adaptive, as, pd"]),
+    (["trajectory=spiral"], 2, ["trajectory=spiral is not an option", "paper_eq25_literal"]),
+    (["robot.platform_mass=-1"], 2, ["robot.platform_mass = -1.0", "(0, 1000] (kg)"]),
+    (["robot.link_mass=0"], 2, ["robot.link_mass = 0.0", "(0, 1000] (kg)"]),
+    (["robot.link_length=-0.2"], 2, ["robot.link_length = -0.2", "(0, 10] (m)"]),
+    (["robot.screw_lead=0"], 2, ["robot.screw_lead = 0.0", "(0, 1] (m)"]),
+    (["robot.platform_mass=heavy"], 2, ["robot.platform_mass = 'heavy'", "a number"]),
+    (["robot.branches=[a,b,c]"], 2, ["robot.branches[0] = 'a'", "a list of numbers"]),
+    (["sim.substeps=2.5"], 2, ["sim.substeps = 2.5", "an integer"]),
+    (["output.figures=maybe"], 2, ["output.figures = 'maybe'", "true or false"]),
+    (["controller.K_r=-2"], 2, ["controller.K_r = -2.0", "(0, 1e+12] (N s/m)"]),
+    (["controller.Lambda=0"], 2, ["controller.Lambda = 0.0", "(0, 1e+12] (1/s)"]),
+    (["controller=pd", "controller.K_d=0"], 2, ["controller.K_d = 0.0", "(0, 1e+12]"]),
+    (["controller.Gamma=-1"], 2, ["controller.Gamma = -1.0", "[0, 1e+12] (s)"]),
     (["controller.variant=exact"], 2, ["controller.variant = 'exact'", "lyapunov"]),
     (["controller.accel_estimate=kalman"], 2, ["controller.accel_estimate = 'kalman'", "desired"]),
+    (
+        ["controller.accel_filter_rate=500"],
+        2,
+        ["controller.accel_filter_rate = 500.0", "applies only with", "filtered_difference"],
+    ),
+    (["sim.rtol=1e-6"], 2, ["sim.rtol = 1e-06", "applies only with sim.integrator = 'scipy'"]),
     (
         ["estimator.initial_gain=[1,1,1,1,1,-1]"],
         2,
         ["estimator.initial_gain", "-1.0", "positive definite"],
     ),
-    (["estimator.prediction=magic"], 2, ["estimator.prediction = 'magic'", "oracle"]),
+    (["estimator.mode=magic"], 2, ["estimator.mode = 'magic'", "oracle"]),
     (["estimator.estimated=[payload]"], 2, ["estimator.estimated", "payload", "platform_mass"]),
     (
         ["trajectory=point_to_point", "trajectory.end=[0.3,0,0]"],
@@ -35,11 +46,12 @@ CASES = [
         2,
         ["trajectory", "t = 0 s", "singularity", "guide_singularity_threshold = 0.95"],
     ),
-    (["sim.control_rate=1"], 2, ["sim.control_rate = 1.0", "allowed range (10, 1e+06]"]),
-    (["sim.control_rate=0"], 2, ["sim.control_rate = 0.0", "allowed range"]),
-    (["sim.duration=-1"], 2, ["sim.duration = -1.0", "allowed range"]),
+    (["sim.control_rate=1"], 2, ["sim.control_rate = 1.0", "(10, 1e+06] (Hz)"]),
+    (["sim.control_rate=0"], 2, ["sim.control_rate = 0.0", "(10, 1e+06]"]),
+    (["sim.duration=-1"], 2, ["sim.duration = -1.0", "(0, 10000] (s)"]),
     (["sim.substeps=0"], 2, ["sim.substeps = 0", "[1, 1000]"]),
-    (["payload.mass=-3"], 2, ["payload.mass = -3.0", "allowed range [0, 100]"]),
+    (["sim.sensor.seed=-1"], 2, ["sim.sensor.seed = -1", "an integer in [0, "]),
+    (["payload.mass=-3"], 2, ["payload.mass = -3.0", "[0, 100] (kg)"]),
     (["sim.initial_offset=[0.1,0,0]"], 2, ["sim.initial_offset = [0.1, 0.0, 0.0]", "+-0.05"]),
     (
         [
@@ -49,8 +61,58 @@ CASES = [
         2,
         ["sim.initial_offset = [0.0, -0.03, 0.0]", "unusable pose", "stroke"],
     ),
-    (["payload.mass=1e6"], 2, ["payload.mass = 1000000.0", "allowed range [0, 100]"]),
+    (["payload.mass=1e6"], 2, ["payload.mass = 1000000.0", "[0, 100]"]),
     (["objective=speed"], 2, ["objective = 'speed'", "x_err_max_mm"]),
+    (["~controller.K_r"], 2, ["~controller.K_r", "removing a key is not allowed"]),
+    # Issue 10, item 1: the key the user set, not a value derived from it.
+    (["robot.side=0"], 2, ["robot.side = 0.0 is not allowed", "(0, 10] (m)"]),
+    # Item 2: a geometry singular everywhere is a robot error, not a trajectory error.
+    (
+        ["robot.guide_angles=[0.5,0.5,2.6]"],
+        2,
+        ["robot.guide_angles", "legs 1 and 2 are identical", "type ii singularity at every pose"],
+    ),
+    (
+        ["robot.platform_joints=[[0,0],[0,0],[0,0]]"],
+        2,
+        ["robot.platform_joints", "no slider motion can rotate the platform"],
+    ),
+    # Item 3: the length of every list-valued key.
+    (
+        ["trajectory=point_to_point", "trajectory.end=[0.5,0.01]"],
+        2,
+        ["trajectory.end = [0.5, 0.01] is not allowed", "a list of 3 finite numbers"],
+    ),
+    (["robot.guide_angles=[0,2]"], 2, ["robot.guide_angles = [0.0, 2.0]", "a list of 3"]),
+    (
+        ["robot.guide_points=[[0,0.1],[0.1,0]]"],
+        2,
+        ["robot.guide_points", "a list of 3 lists of 2 finite numbers"],
+    ),
+    (
+        ["trajectory=multisine", "trajectory.harmonics=[[1],[2],[3]]"],
+        2,
+        ["trajectory.harmonics", "a list of 3 lists of 2 finite harmonics"],
+    ),
+    # Item 4: unknown keys, with and without +, with the nearest valid key.
+    (
+        ["controller.Kr=5"],
+        2,
+        [
+            "controller.Kr is not a key of controller 'as'",
+            "Did you mean controller.K_r?",
+            "controller.K_e",
+        ],
+    ),
+    (["+controller.Kr=5"], 2, ["controller.Kr is not a key", "Did you mean controller.K_r?"]),
+    (["++controller.Kr=5"], 2, ["controller.Kr is not a key", "Did you mean controller.K_r?"]),
+    (["sim.sensor.sed=3"], 2, ["sim.sensor.sed is not a key", "Did you mean sim.sensor.seed?"]),
+    (
+        ["controller=pd", "controller.Gamma=1"],
+        2,
+        ["controller.Gamma is not a key of controller 'pd'", "it is one of 'as'"],
+    ),
+    (["+payload.color=red"], 2, ["payload.color is not a key of payload 'none'"]),
 ]
 
 
@@ -64,7 +126,42 @@ def test_bad_input_is_a_clear_error(cli, overrides, code, fragments):
     for fragment in fragments:
         assert fragment in message, (fragment, message)
     assert "Traceback" not in message
+    assert "To append to your config" not in message  # Hydra's advice to bypass the schema
     outputs = cli.cwd / "outputs"
     assert not list(outputs.rglob("metrics.json")) and not list(outputs.rglob("*.parquet"))
     assert not list(outputs.rglob("*.png"))
     assert not any(path.is_dir() and path.name.startswith("20") for path in outputs.rglob("*"))
+
+
+def test_integers_in_float_lists_are_accepted(cli):
+    """Issue 10, item 5: a user who types 1 for 1.0 gets the run (nested lists included)."""
+    process = cli(
+        "robot.guide_directions=[[1,0],[-0.5,0.866],[-0.5,-0.866]]",
+        "robot.stroke_limits=[[-1,1],[-1,1],[-1,1]]",
+        "sim.initial_offset=[0,0,0]",
+        "output.figures=false",
+    )
+    assert process.returncode == 0, process.stderr
+    config = next((cli.cwd / "outputs").rglob("config.yaml")).read_text()
+    assert "- 1\n" not in config or "stroke_limits" in config
+    metrics = json.loads(next((cli.cwd / "outputs").rglob("metrics.json")).read_text())
+    assert metrics["status"] == "completed"
+
+
+def test_added_keys_are_refused_inside_sweeps_too(cli):
+    """``+`` is no way around the schema: where the command line cannot be checked before
+    composing (an experiment preset picks the options), every job refuses the key."""
+    process = cli(
+        "--multirun",
+        "experiment=paper_rates",
+        "+controller.Kr=5",
+        "hydra.sweep.dir=sweep",
+        "report.enabled=false",
+    )
+    assert process.returncode == 0, process.stderr
+    jobs = [json.loads(path.read_text()) for path in (cli.cwd / "sweep").glob("*/metrics.json")]
+    assert len(jobs) == 5
+    for job in jobs:
+        assert job["status"] == "invalid_config"
+        assert "controller.Kr is not a key of controller 'as'" in job["reason"]
+        assert "Did you mean controller.K_r?" in job["reason"]

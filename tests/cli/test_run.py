@@ -67,13 +67,21 @@ def test_shell_completion_script(cli):
 def test_user_config_dir_adds_options(cli, tmp_path):
     user = tmp_path / "my_conf" / "controller"
     user.mkdir(parents=True)
-    (user / "soft_pd.yaml").write_text("name: pd\nK_p: 1.0e5\nK_d: 1.5e3\nfeedforward: true\n")
+    (user / "soft_pd.yaml").write_text(
+        "defaults:\n  - /schema/controller/pd@_here_\n  - _self_\nname: soft_pd\nK_p: 1.0e5\n"
+    )
+    (user / "no_schema.yaml").write_text("name: pd\nK_p: 1.0e5\n")
+    refused = cli("--config-dir", str(tmp_path / "my_conf"), "controller=no_schema")
+    assert refused.returncode == 2
+    assert "controller.K_p is not a key of ControllerConfig" in refused.stderr
+    assert "config file controller/no_schema.yaml" in refused.stderr
+    assert "/schema/controller/<as|adaptive|pd>@_here_" in refused.stderr
     process = cli(
         "--config-dir", str(tmp_path / "my_conf"), "controller=soft_pd", "output.figures=false"
     )
     assert process.returncode == 0, process.stderr
     config = (_only_run_dir(cli.cwd / "outputs") / ".hydra" / "config.yaml").read_text()
-    assert "K_p: 100000.0" in config
+    assert "K_p: 100000.0" in config and "K_d: 2000.0" in config  # the schema's default
 
 
 def test_multirun_keeps_going_past_a_bad_job(cli):
