@@ -23,7 +23,15 @@ from prr_experiments.config.build import (
 from prr_experiments.control import Controller
 from prr_experiments.metrics import run_metrics
 from prr_experiments.robot import PRRRobot
-from prr_experiments.sim import RunSetupError, SimulationResult, execute, prepare_run
+from prr_experiments.sim import (
+    PayloadSettings,
+    RunSetup,
+    RunSetupError,
+    SimSettings,
+    SimulationResult,
+    execute,
+    prepare_run,
+)
 from prr_experiments.sim.setup import reference_samples, sample_times
 
 #: Reference sampling rate (Hz) for scaling the estimator's P(0) by regressor column RMS.
