@@ -23,19 +23,8 @@ import optuna
 
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.io import write_json
+from prr_experiments.search_spaces import SEARCH_SPACES
 
-#: Log-uniform search ranges of each controller's gains (SI units).
-SEARCH_SPACES = {
-    "as": {
-        "K_r": (1.0, 1e6),
-        "K_e": (1.0, 1e8),
-        "Gamma": (1e-3, 10.0),
-        "Lambda": (1e-2, 1e4),
-        "K_C": (0.1, 10.0),
-    },
-    "adaptive": {"K_r": (1.0, 1e6), "K_e": (1.0, 1e8), "Lambda": (1e-2, 1e4)},
-    "pd": {"K_p": (1e3, 1e10), "K_d": (10.0, 1e6)},
-}
 PENALTY = 1e6
 
 

@@ -28,6 +28,7 @@ import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
 from prr_experiments.io import write_atomic, write_figure, write_parquet  # noqa: E402
+from prr_experiments.search_spaces import SEARCH_SPACES, edge_of_range  # noqa: E402
 
 #: Metrics compared between paired runs: (metric, label).
 BENEFIT_METRICS = (
@@ -324,7 +325,7 @@ def _tuned_section(path: Path) -> Section | None:
         )
     synchronization = tuned.get("as", {}).get("gains", {}).get("Gamma")
     if synchronization is not None:
-        if _edge("as", "Gamma", synchronization) == "low":
+        if edge_of_range("as", "Gamma", synchronization) == "low":
             section.text.append(
                 f"- The tuned A-S has Gamma = {synchronization:.3g}, the bottom of its range: under "
                 "these conditions the tuner switches the synchronization term off."
@@ -345,25 +346,11 @@ def _tuned_section(path: Path) -> Section | None:
     return section
 
 
-def _edge(controller: str, gain: str, value: float) -> str | None:
-    """``"low"`` or ``"high"`` if a tuned gain is within a factor 1.25 of a search bound."""
-    from prr_experiments.cli.tune import SEARCH_SPACES
-
-    low, high = SEARCH_SPACES.get(controller, {}).get(gain, (0.0, math.inf))
-    if value < 1.25 * low:
-        return "low"
-    if value > high / 1.25:
-        return "high"
-    return None
-
-
 def _gains_at_edges(tuned: dict) -> list[str]:
-    from prr_experiments.cli.tune import SEARCH_SPACES
-
     edges = []
     for controller, entry in tuned.items():
         for gain, value in entry["gains"].items():
-            if _edge(controller, gain, value):
+            if edge_of_range(controller, gain, value):
                 low, high = SEARCH_SPACES[controller][gain]
                 edges.append(f"{controller} {gain} = {value:.4g} (range {low:g} to {high:g})")
     return edges
