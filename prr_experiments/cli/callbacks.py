@@ -8,6 +8,7 @@ run statuses), so Hydra always reaches ``on_multirun_end``; if a sweep is killed
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 from hydra.core.override_parser.overrides_parser import OverridesParser
@@ -70,8 +71,12 @@ class SweepCallback(Callback):
     def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
         if not config.report.enabled:
             return
-        from prr_experiments.reports.sweep import write_sweep_report
+        from prr_experiments.reports.sweep import broken_run_lines, write_sweep_report
 
         sweep_dir = Path(config.hydra.sweep.dir)
-        out_dir = write_sweep_report(sweep_dir, config.report.name, Path(config.report.out_root))
-        print(f"prr-run: sweep report in {out_dir}/report.md (and report.html)", flush=True)
+        report = write_sweep_report(sweep_dir, config.report.name, Path(config.report.out_root))
+        for line in broken_run_lines(report.broken, "prr-run"):
+            print(line, file=sys.stderr, flush=True)
+        print(
+            f"prr-run: sweep report in {report.report_dir}/report.md (and report.html)", flush=True
+        )

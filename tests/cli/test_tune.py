@@ -4,7 +4,8 @@ import math
 import optuna
 
 from prr_experiments.cli.tune import best_feasible, record, tune
-from prr_experiments.reports.sweep import _tuned_section
+from prr_experiments.reports.findings import tuned_section
+from prr_experiments.reports.load import read_tuned
 
 
 def test_tuning_respects_the_torque_limit_resumes_and_records(tmp_path):
@@ -26,5 +27,5 @@ def test_tuning_respects_the_torque_limit_resumes_and_records(tmp_path):
     path = record(tmp_path, resumed, best_feasible(resumed))
     entry = json.loads(path.read_text())["pd"]
     assert entry["trials"] == 6 and entry["torque_limit_Nm"] == 25.0
-    section = _tuned_section(path)
-    assert section.tables[0]["controller"].tolist() == ["pd"]
+    table = tuned_section(read_tuned(path)).blocks[-1]
+    assert table["controller"].tolist() == ["pd"]

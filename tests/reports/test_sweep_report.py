@@ -12,7 +12,8 @@ import pytest
 
 from prr_experiments.cli.callbacks import count_jobs
 from prr_experiments.experiment import load_config
-from prr_experiments.reports.sweep import collect, pair_controllers, swept_variables
+from prr_experiments.reports.analysis import pair_controllers, swept_variables
+from prr_experiments.reports.load import collect
 from tests.cli.conftest import BIN, run_cli
 
 
@@ -59,7 +60,7 @@ def test_failed_runs_are_listed_with_reasons(sweep):
 
 def test_pairing_and_benefit_ratios(sweep):
     root, _ = sweep
-    frame = collect(root / "sweep")
+    frame = collect(root / "sweep").runs
     variables = swept_variables(frame)
     assert "cfg.payload.mass" in variables and "cfg.controller.name" in variables
     pairs = pair_controllers(frame, variables)
@@ -185,8 +186,7 @@ def test_benefit_is_broken_down_by_the_as_gains(tmp_path):
     text = (tmp_path / "r" / "g" / "report.md").read_text()
     assert "| controller.Gamma | pairs |" in text
     assert "controller.Gamma (x: " in text  # named in the main finding
-    pairs = pair_controllers(
-        collect(tmp_path / "sweep"), swept_variables(collect(tmp_path / "sweep"))
-    )
+    frame = collect(tmp_path / "sweep").runs
+    pairs = pair_controllers(frame, swept_variables(frame))
     ratios = pairs.set_index("controller.Gamma")["ratio x max"]
     assert ratios[2.0] < ratios[0.5] < 1.0  # more synchronization, more benefit on this move

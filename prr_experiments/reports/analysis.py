@@ -1,0 +1,172 @@
+"""The numbers of a sweep report, from the frame of runs (:func:`.load.collect`): which config
+keys were swept, the A-S / plain-adaptive pairs and their ratios, medians by controller.
+
+Pure pandas: no files, no figures, no sentences.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+#: Metrics compared between paired runs: (metric, label).
+BENEFIT_METRICS = (
+    ("x_err_max_mm", "x max"),
+    ("y_err_max_mm", "y max"),
+    ("phi_err_max_deg", "phi max"),
+    ("x_err_rms_mm", "x rms"),
+    ("y_err_rms_mm", "y rms"),
+    ("phi_err_rms_deg", "phi rms"),
+)
+#: The ratio columns of the maximum error on each axis (what the sentences and plots show).
+MAX_RATIOS = ("ratio x max", "ratio y max", "ratio phi max")
+#: The error a run is summarised by.
+HEADLINE = "position_err_rms_mm"
+CONTROLLER_PREFIX = "cfg.controller."
+CONTROLLER_COLUMN = f"{CONTROLLER_PREFIX}name"
+#: Columns of the per-controller table: magnitudes of the signed maxima, and the peak torque.
+MAGNITUDES = {
+    "abs x max (mm)": "x_err_max_mm",
+    "abs y max (mm)": "y_err_max_mm",
+    "abs phi max (deg)": "phi_err_max_deg",
+}
+
+
+def config_key(column: str) -> str:
+    """The config key of a ``cfg.*`` column (``cfg.payload.mass`` -> ``payload.mass``)."""
+    return column.removeprefix("cfg.")
+
+
+def completed(frame: pd.DataFrame) -> pd.DataFrame:
+    """The runs whose status is ``completed``."""
+    return frame[frame["status"] == "completed"]
+
+
+def swept_variables(frame: pd.DataFrame) -> list[str]:
+    """Config columns (``cfg.*``) that take more than one value across the runs.
+
+    A ``name`` key that is one-to-one with another varying key of its group (a payload's name
+    and its mass) is dropped in favour of that key.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        One row per run, config values in ``cfg.*`` columns.
+
+    Returns
+    -------
+    list of str
+        The varying columns, in the frame's column order.
+    """
+    columns = [c for c in frame.columns if c.startswith("cfg.") and not c.startswith("cfg.hydra")]
+    varying = [c for c in columns if frame[c].astype(str).nunique() > 1]
+    keep = []
+    for column in varying:
+        if column.endswith(".name") and column != CONTROLLER_COLUMN:
+            group = column[: -len("name")]
+            twins = [
+                other
+                for other in varying
+                if other != column
+                and other.startswith(group)
+                and frame.groupby(column)[other].nunique().max() == 1
+                and frame.groupby(other)[column].nunique().max() == 1
+            ]
+            if twins:
+                continue
+        keep.append(column)
+    return keep
+
+
+def condition_variables(variables: list[str]) -> list[str]:
+    """The swept variables that are not controller settings: what a pair has in common."""
+    return [v for v in variables if not v.startswith(CONTROLLER_PREFIX)]
+
+
+def pair_controllers(frame: pd.DataFrame, variables: list[str]) -> pd.DataFrame:
+    """A-S runs beside the plain-adaptive run that differs from them only in the controller.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        One row per run.
+    variables : list of str
+        The swept variables (:func:`swept_variables`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per completed A-S run with a completed plain-adaptive partner: the condition
+        (the non-controller swept variables) and the A-S run's own swept gains, keyed by config
+        key; ``ratio <label>`` = ``|A-S| / |adaptive|`` for :data:`BENEFIT_METRICS` (NaN when
+        the adaptive error is 0); ``as run`` and ``adaptive run``, both run directories. Empty
+        when no run is paired.
+    """
+    done = completed(frame)
+    condition = condition_variables(variables)
+    if CONTROLLER_COLUMN not in done or done.empty:
+        return pd.DataFrame()
+    rows = []
+    groups = done.groupby(condition, dropna=False) if condition else [((), done)]
+    for key, group in groups:
+        key = key if isinstance(key, tuple) else (key,)
+        baseline = group[group[CONTROLLER_COLUMN] == "adaptive"]
+        if baseline.empty:
+            continue
+        base = baseline.iloc[0]
+        for _, run in group[group[CONTROLLER_COLUMN] == "as"].iterrows():
+            row = {config_key(v): value for v, value in zip(condition, key, strict=True)}
+            for column in variables:
+                if column.startswith(CONTROLLER_PREFIX) and column != CONTROLLER_COLUMN:
+                    row[config_key(column)] = run[column]
+            for metric, label in BENEFIT_METRICS:
+                reference = abs(base[metric])
+                row[f"ratio {label}"] = abs(run[metric]) / reference if reference > 0 else math.nan
+            row["as run"] = run["run_dir"]
+            row["adaptive run"] = base["run_dir"]
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def ratio_summary(pairs: pd.DataFrame, by: str | None) -> pd.DataFrame:
+    """Median ratios of the pairs, overall (``by`` None) or for each value of the key ``by``.
+
+    A ``pairs`` column (how many pairs each median is over) follows ``by``.
+    """
+    ratio_columns = [c for c in pairs.columns if c.startswith("ratio ")]
+    if by is None:
+        summary = pairs[ratio_columns].median().to_frame().T
+        summary.insert(0, "pairs", len(pairs))
+        return summary
+    grouped = pairs.groupby(by)[ratio_columns].median().reset_index()
+    grouped.insert(1, "pairs", pairs.groupby(by).size().to_numpy())
+    return grouped
+
+
+def controller_medians(frame: pd.DataFrame) -> pd.DataFrame:
+    """Medians over the completed runs, one row per controller (one row if none is named).
+
+    Columns: the controller, :data:`HEADLINE`, the magnitudes :data:`MAGNITUDES` of the signed
+    maxima, ``torque_max_Nm``.
+    """
+    done = completed(frame)
+    magnitudes = done.assign(**{label: done[key].abs() for label, key in MAGNITUDES.items()})
+    shown = [HEADLINE, *MAGNITUDES, "torque_max_Nm"]
+    if CONTROLLER_COLUMN in done:
+        return magnitudes.groupby([CONTROLLER_COLUMN])[shown].median().reset_index()
+    return magnitudes[shown].median().to_frame().T
+
+
+def oracle_run_count(frame: pd.DataFrame) -> int:
+    """How many runs used the oracle estimator (the true parameters: simulation only).
+
+    Read from the ``oracle`` and ``estimator`` fields of ``metrics.json``; runs without them
+    (unfinished) are not counted.
+    """
+    flagged = pd.Series(False, index=frame.index)
+    if "oracle" in frame:
+        flagged |= frame["oracle"].fillna(False).astype(bool)
+    if "estimator" in frame:
+        flagged |= frame["estimator"].eq("oracle")
+    return int(flagged.sum())

@@ -1,0 +1,39 @@
+"""``prr-report`` never imports Optuna: it reads tuned results, it does not tune."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+COMMITTED_TUNED = Path(__file__).resolve().parents[2] / "reports" / "sync-benefit" / "tuned.json"
+
+SCRIPT = """
+import json, sys
+from prr_experiments.reports import analysis, figures, findings, load, render, sweep
+status = sweep.main(sys.argv[1:])
+optuna = sorted(name for name in sys.modules if name.split(".")[0] == "optuna")
+print(json.dumps({"status": status, "optuna": optuna}))
+"""
+
+
+def test_a_report_with_tuned_gains_does_not_import_optuna(small_sweep, tmp_path):
+    # The tuned-gains section (which flags gains at the edge of their search range) is where
+    # the report once imported prr-tune, and with it Optuna: give the report one to show.
+    report = tmp_path / "reports" / "r"
+    report.mkdir(parents=True)
+    shutil.copy(COMMITTED_TUNED, report / "tuned.json")
+    process = subprocess.run(
+        [sys.executable, "-c", SCRIPT, str(small_sweep), "--name", "r"]
+        + ["--out-root", str(tmp_path / "reports")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=300,
+    )
+    assert process.returncode == 0, process.stderr
+    outcome = json.loads(process.stdout.splitlines()[-1])
+    assert outcome == {"status": 0, "optuna": []}
+    markdown = (report / "report.md").read_text()
+    assert "## Each controller at its best (tuned gains)" in markdown
+    assert "At the edge of the search range" in markdown
