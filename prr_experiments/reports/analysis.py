@@ -165,8 +165,10 @@ def oracle_run_count(frame: pd.DataFrame) -> int:
     (unfinished) are not counted.
     """
     flagged = pd.Series(False, index=frame.index)
+    # eq() rather than fillna(False): these columns are of object dtype when unfinished runs
+    # leave NaN in them, and fillna on object dtype downcasts (a pandas FutureWarning).
     if "oracle" in frame:
-        flagged |= frame["oracle"].fillna(False).astype(bool)
+        flagged |= frame["oracle"].eq(True)
     if "estimator" in frame:
         flagged |= frame["estimator"].eq("oracle")
     return int(flagged.sum())
