@@ -98,18 +98,14 @@ class SweepRuns:
         """Every job directory, in job order: :attr:`runs`, then a row for each job not started
         (status ``unfinished``) and each broken job (status ``broken``, the problem as
         ``reason``), with the columns of :data:`BASE_COLUMNS`."""
-        extra = [
-            {"job": path.name, "run_dir": str(path), "overrides": ""}
-            | {"status": "unfinished", "reason": NOT_STARTED_REASON}
-            for path in self.not_started
-        ] + [
-            {"job": run.run_dir.name, "run_dir": str(run.run_dir), "overrides": ""}
-            | {"status": BROKEN, "reason": run.problem}
-            for run in self.broken
-        ]
-        if not extra:
+        rows = [(path, "unfinished", NOT_STARTED_REASON) for path in self.not_started]
+        rows += [(run.run_dir, BROKEN, run.problem) for run in self.broken]
+        if not rows:
             return self.runs
-        extra = pd.DataFrame(extra, columns=BASE_COLUMNS)
+        extra = pd.DataFrame(
+            [(path.name, str(path), "", status, reason) for path, status, reason in rows],
+            columns=BASE_COLUMNS,
+        )
         if self.runs.empty:
             return _in_job_order(extra)
         return _in_job_order(pd.concat([self.runs, extra], ignore_index=True))
