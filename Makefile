@@ -16,7 +16,7 @@ run: $(STAMP)
 	$(BIN)/prr-run
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto
 
 lint: $(STAMP)
 	$(BIN)/ruff check prr_experiments tests scripts

@@ -84,8 +84,37 @@ def condition_variables(variables: list[str]) -> list[str]:
     return [v for v in variables if not v.startswith(CONTROLLER_PREFIX)]
 
 
+GAMMA_COLUMN = f"{CONTROLLER_PREFIX}Gamma"
+
+
+def plain_adaptive(frame: pd.DataFrame) -> pd.Series:
+    """Which runs are plain adaptive control: ``controller=adaptive``, or A-S with
+    ``Gamma = 0`` (the same law, e* = e, computed by the same code)."""
+    adaptive = frame[CONTROLLER_COLUMN] == "adaptive"
+    if GAMMA_COLUMN in frame:
+        gamma = pd.to_numeric(frame[GAMMA_COLUMN], errors="coerce")
+        adaptive |= (frame[CONTROLLER_COLUMN] == "as") & (gamma == 0)
+    return adaptive
+
+
+def _partner(baseline: pd.DataFrame, run: pd.Series, variables: list[str]) -> pd.Series:
+    """The baseline run whose other controller settings (K_C, ...) match ``run``'s, if any."""
+    shared = [
+        v
+        for v in variables
+        if v.startswith(CONTROLLER_PREFIX) and v not in (CONTROLLER_COLUMN, GAMMA_COLUMN)
+    ]
+    for _, candidate in baseline.iterrows():
+        if all(str(candidate.get(v)) == str(run.get(v)) for v in shared):
+            return candidate
+    return baseline.iloc[0]
+
+
 def pair_controllers(frame: pd.DataFrame, variables: list[str]) -> pd.DataFrame:
     """A-S runs beside the plain-adaptive run that differs from them only in the controller.
+
+    Plain adaptive is ``controller=adaptive`` or A-S at ``Gamma = 0`` (:func:`plain_adaptive`);
+    among several such partners the one with the A-S run's other controller settings is taken.
 
     Parameters
     ----------
@@ -111,11 +140,13 @@ def pair_controllers(frame: pd.DataFrame, variables: list[str]) -> pd.DataFrame:
     groups = done.groupby(condition, dropna=False) if condition else [((), done)]
     for key, group in groups:
         key = key if isinstance(key, tuple) else (key,)
-        baseline = group[group[CONTROLLER_COLUMN] == "adaptive"]
+        adaptive = plain_adaptive(group)
+        baseline = group[adaptive]
         if baseline.empty:
             continue
-        base = baseline.iloc[0]
-        for _, run in group[group[CONTROLLER_COLUMN] == "as"].iterrows():
+        synchronized = group[(group[CONTROLLER_COLUMN] == "as") & ~adaptive]
+        for _, run in synchronized.iterrows():
+            base = _partner(baseline, run, variables)
             row = {config_key(v): value for v, value in zip(condition, key, strict=True)}
             for column in variables:
                 if column.startswith(CONTROLLER_PREFIX) and column != CONTROLLER_COLUMN:

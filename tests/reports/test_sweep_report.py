@@ -174,8 +174,8 @@ def test_benefit_is_broken_down_by_the_as_gains(tmp_path):
     process = run_cli(
         [
             "--multirun",
-            "controller=as,adaptive",
-            "controller.Gamma=0.5,2",
+            "controller=as",
+            "controller.Gamma=0,0.5,2",
             f"hydra.sweep.dir={tmp_path}/sweep",
             f"report.out_root={tmp_path}/r",
             "report.name=g",
@@ -189,4 +189,5 @@ def test_benefit_is_broken_down_by_the_as_gains(tmp_path):
     frame = collect(tmp_path / "sweep").runs
     pairs = pair_controllers(frame, swept_variables(frame))
     ratios = pairs.set_index("controller.Gamma")["ratio x max"]
+    assert sorted(ratios.index) == [0.5, 2.0]  # A-S at Gamma = 0 is the plain-adaptive partner
     assert ratios[2.0] < ratios[0.5] < 1.0  # more synchronization, more benefit on this move
