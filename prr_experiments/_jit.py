@@ -37,6 +37,14 @@ from numba import njit  # noqa: E402
 numba.config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
 
 
-def jit(function):
-    """Compile ``function`` in nopython mode with the project's settings."""
-    return njit(cache=True, error_model="numpy")(function)
+def jit(function=None, *, inline: bool = False):
+    """Compile ``function`` in nopython mode with the project's settings.
+
+    ``inline=True`` inlines it into its callers at numba's level (``inline="always"``).
+    """
+    options = {"cache": True, "error_model": "numpy"}
+    if inline:
+        options["inline"] = "always"
+    if function is None:
+        return lambda wrapped: njit(**options)(wrapped)
+    return njit(**options)(function)

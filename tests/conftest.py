@@ -22,3 +22,14 @@ def workspace_poses():
 def pose_rates():
     """Hypothesis strategy: platform velocities (m/s, m/s, rad/s) of the paper's magnitude."""
     return st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-90, 90)).map(np.array)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_core():
+    """Compile the numeric core once per test process before any test runs, so that the
+    ``prr-run`` subprocesses of the CLI tests load it from numba's cache instead of each
+    compiling it (tens of seconds) at the same time."""
+    from prr_experiments.experiment import load_config, run_experiment
+
+    run_experiment(load_config(["sim.duration=0.001"]))
+    run_experiment(load_config(["sim.duration=0.001", "sim.integrator=scipy"]))

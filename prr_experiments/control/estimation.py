@@ -17,7 +17,7 @@ from prr_experiments.robot.geometry import N_PARAMETERS
 from prr_experiments.robot.kinematics import inverse3_into
 
 
-@jit
+@jit(inline=True)
 def spectral_norm(gain, vector):
     """``||P||_2`` of the symmetric PSD ``P`` by power iteration warm-started from ``vector``.
 
@@ -45,7 +45,7 @@ def spectral_norm(gain, vector):
     return norm
 
 
-@jit
+@jit(inline=True)
 def update_gain_matrix(gain, prediction_regressor, forgetting_rate, dt):
     """One exact step of ``d(P^-1)/dt = -lambda P^-1 + W^T W`` (Euler in ``P^-1``).
 
@@ -75,7 +75,7 @@ def update_gain_matrix(gain, prediction_regressor, forgetting_rate, dt):
             gain[c, r] = mean
 
 
-@jit
+@jit(inline=True)
 def filter_regressor(filtered, previous, current, alpha):
     """First-order filter ``lambda_f / (p + lambda_f)`` of a (3, 6) signal, exact for a
     linear-in-time input (trapezoidal average of the last two samples); ``previous`` becomes
@@ -87,7 +87,7 @@ def filter_regressor(filtered, previous, current, alpha):
             previous[r, c] = current[r, c]
 
 
-@jit
+@jit(inline=True)
 def update_estimate(
     params, period, first_sample, estimate, terms, pose_rate, regressor, sliding, applied_force
 ):

@@ -23,7 +23,7 @@ from prr_experiments.robot.kinematics import (
 )
 
 
-@jit
+@jit(inline=True)
 def desired_joint_motion(geometry, reference, desired):
     """``(ok, q_d_dot, q_d_ddot)`` of the reference sample; ``desired`` (StateTerms) is filled
     at ``(X_d, X_d_dot)`` (so ``desired.q`` is ``q_d``). ``ok`` is False if ``X_d`` is
@@ -37,7 +37,7 @@ def desired_joint_motion(geometry, reference, desired):
     return True, q_d_dot, q_d_ddot
 
 
-@jit
+@jit(inline=True)
 def estimate_pose(params, pose_estimate, q, q_dot, measured, jac):
     """The controller's pose from its measurements: forward kinematics warm-started at
     ``pose_estimate`` (updated in place), ``J_P`` into ``jac`` and ``X_hat_dot = J_P^-1 q_dot``;
@@ -61,7 +61,7 @@ def estimate_pose(params, pose_estimate, q, q_dot, measured, jac):
     return 0, pose_rate
 
 
-@jit
+@jit(inline=True)
 def pd_law(params, reference, desired, tracking, tracking_rate):
     """Slider forces of joint-space PD, ``F_a = -K_p e - K_d e_dot`` plus, with feedforward, the
     nominal inverse dynamics of the reference."""
@@ -75,7 +75,7 @@ def pd_law(params, reference, desired, tracking, tracking_rate):
     return force
 
 
-@jit
+@jit(inline=True)
 def filtered_acceleration(params, state, q_dot):
     """``q_ddot`` estimate: backward difference of the measured velocity through a first-order
     filter of rate ``acceleration_filter_rate`` (zero at the first sample, which is at rest);
@@ -93,7 +93,7 @@ def filtered_acceleration(params, state, q_dot):
     return estimate
 
 
-@jit
+@jit(inline=True)
 def printed_as_law(
     params, state, reference, q_d_dot, q_d_ddot, q_dot, jac, jac_rate, tracking, tracking_rate, eps
 ):
@@ -116,7 +116,7 @@ def printed_as_law(
     return coupled, ref_rate, ref_accel
 
 
-@jit
+@jit(inline=True)
 def lyapunov_as_law(
     params, state, reference, q_d_dot, q_d_ddot, jac, jac_rate, tracking, tracking_rate, eps
 ):

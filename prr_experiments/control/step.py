@@ -24,7 +24,7 @@ from prr_experiments.robot.dynamics import new_state_terms, regressor_into
 from prr_experiments.robot.geometry import N_PARAMETERS
 
 
-@jit
+@jit(inline=True)
 def saturate(params, force, signals):
     """Clip the motor torques to ``params.torque_limit`` and write the applied torques and
     slider forces into ``signals``."""

@@ -34,7 +34,7 @@ from prr_experiments.robot.records import N_INERTIAL, StateTerms
 FRICTION_INDEX = 5
 
 
-@jit
+@jit(inline=True)
 def inertia_basis_into(terms):
     """Fill ``terms.mass_basis`` and ``terms.bias_basis`` (``M^k``, ``N^k``, each (5, 3, 3))
     from the body velocity maps in ``terms``.
@@ -89,7 +89,7 @@ def new_state_terms():
     )
 
 
-@jit
+@jit(inline=True)
 def state_terms_into(geometry, pose, pose_rate, terms):
     """Fill ``terms`` (a :class:`StateTerms`, from :func:`new_state_terms`) for ``(X, X_dot)``.
 
@@ -116,7 +116,7 @@ def state_terms_into(geometry, pose, pose_rate, terms):
     return STATUS_OK, -1, ratio
 
 
-@jit
+@jit(inline=True)
 def combine_basis_into(theta, basis, out):
     """``out = sum_k theta_k basis[k]`` over the five inertial parameters."""
     for r in range(3):
@@ -127,7 +127,7 @@ def combine_basis_into(theta, basis, out):
             out[r, c] = total
 
 
-@jit
+@jit(inline=True)
 def platform_acceleration_into(terms, theta, pose_rate, force, accel_out, scratch):
     """Forward dynamics ``X_ddot`` from filled terms and slider forces ``F_a`` (N).
 
@@ -162,7 +162,7 @@ def platform_acceleration_into(terms, theta, pose_rate, force, accel_out, scratc
     return True
 
 
-@jit
+@jit(inline=True)
 def slider_force_into(terms, theta, pose_rate, pose_accel, force_out):
     """Inverse dynamics: slider forces ``F_a`` (N) for ``(X, X_dot, X_ddot)``.
 
@@ -214,7 +214,7 @@ def joint_space_into(terms, theta, inertia_out, coriolis_out):
     return True
 
 
-@jit
+@jit(inline=True)
 def regressor_into(terms, ref_rate, ref_accel, regressor_out):
     """Regressor ``Y(q, q_dot, u, u_dot)`` (3, 6) with ``H u_dot + C u + F_v u = Y theta``.
 
@@ -249,7 +249,7 @@ def regressor_into(terms, ref_rate, ref_accel, regressor_out):
     return True
 
 
-@jit
+@jit(inline=True)
 def prediction_regressors_into(terms, pose_rate, momentum_out, transpose_out, friction_out):
     """Acceleration-free regressors of the composite estimator (SPEC 5.3), each (3, 6).
 

@@ -31,14 +31,14 @@ STATUS_STROKE_LIMIT = 5
 FK_MAX_ITERATIONS = 50
 
 
-@jit
-def _joint_offset(geometry, leg, cos_phi, sin_phi):
-    bx = geometry.platform_joints[leg, 0]
-    by = geometry.platform_joints[leg, 1]
+@jit(inline=True)
+def _joint_offset(joints, leg, cos_phi, sin_phi):
+    bx = joints[leg, 0]
+    by = joints[leg, 1]
     return cos_phi * bx - sin_phi * by, sin_phi * bx + cos_phi * by
 
 
-@jit
+@jit(inline=True)
 def inverse_kinematics_into(geometry, pose, q_out):
     """Slider positions of a platform pose, written into ``q_out``.
 
@@ -59,14 +59,17 @@ def inverse_kinematics_into(geometry, pose, q_out):
         The first leg that cannot reach the pose, -1 if none.
     """
     link_length = geometry.link_length
+    # Record fields read once per call, not once per leg.
+    points, directions = geometry.guide_points, geometry.guide_directions
+    joints = geometry.platform_joints
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     for leg in range(3):
-        cx, cy = _joint_offset(geometry, leg, cos_phi, sin_phi)
-        ux = geometry.guide_directions[leg, 0]
-        uy = geometry.guide_directions[leg, 1]
-        wx = pose[0] + cx - geometry.guide_points[leg, 0]
-        wy = pose[1] + cy - geometry.guide_points[leg, 1]
+        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
+        ux = directions[leg, 0]
+        uy = directions[leg, 1]
+        wx = pose[0] + cx - points[leg, 0]
+        wy = pose[1] + cy - points[leg, 1]
         along = wx * ux + wy * uy
         across = -wx * uy + wy * ux
         radicand = link_length * link_length - across * across
@@ -76,18 +79,21 @@ def inverse_kinematics_into(geometry, pose, q_out):
     return STATUS_OK, -1
 
 
-@jit
+@jit(inline=True)
 def leg_terms_into(geometry, pose, q, direct_rows, deltas):
     """Per-leg terms of a consistent ``(X, q)`` pair, written in place: ``direct_rows``
     ``a_i`` (3, 3) and ``deltas`` ``delta_i = d_i . u_i`` (3,)."""
+    # Record fields read once per call, not once per leg.
+    points, directions = geometry.guide_points, geometry.guide_directions
+    joints = geometry.platform_joints
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     for leg in range(3):
-        cx, cy = _joint_offset(geometry, leg, cos_phi, sin_phi)
-        ux = geometry.guide_directions[leg, 0]
-        uy = geometry.guide_directions[leg, 1]
-        dx = pose[0] + cx - geometry.guide_points[leg, 0] - q[leg] * ux
-        dy = pose[1] + cy - geometry.guide_points[leg, 1] - q[leg] * uy
+        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
+        ux = directions[leg, 0]
+        uy = directions[leg, 1]
+        dx = pose[0] + cx - points[leg, 0] - q[leg] * ux
+        dy = pose[1] + cy - points[leg, 1] - q[leg] * uy
         direct_rows[leg, 0] = dx
         direct_rows[leg, 1] = dy
         # d . (E c) with E the 90-degree rotation: E c = (-cy, cx).
@@ -95,7 +101,7 @@ def leg_terms_into(geometry, pose, q, direct_rows, deltas):
         deltas[leg] = dx * ux + dy * uy
 
 
-@jit
+@jit(inline=True)
 def platform_conditioning(geometry, direct_rows):
     """Hadamard ratio of the scaled direct matrix, in [0, 1]; 0 at a type (ii) singularity.
 
@@ -119,7 +125,7 @@ def platform_conditioning(geometry, direct_rows):
     return abs(det3(scaled)) / product
 
 
-@jit
+@jit(inline=True)
 def det3(a):
     """Determinant of a 3x3 matrix."""
     return (
@@ -129,7 +135,7 @@ def det3(a):
     )
 
 
-@jit
+@jit(inline=True)
 def inverse3_into(a, out):
     """Inverse of a 3x3 matrix by cofactors, written into ``out``; returns the determinant.
 
@@ -151,7 +157,7 @@ def inverse3_into(a, out):
     return det
 
 
-@jit
+@jit(inline=True)
 def velocity_maps_into(
     geometry,
     pose,
@@ -177,6 +183,9 @@ def velocity_maps_into(
     Returns ``delta`` of the leg closest to a type (i) singularity divided by ``L``, signed as
     computed, so callers can check it without recomputing.
     """
+    # Record fields read once per call, not once per leg.
+    points, directions = geometry.guide_points, geometry.guide_directions
+    joints = geometry.platform_joints
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     phi_rate = pose_rate[2]
@@ -184,13 +193,13 @@ def velocity_maps_into(
     inv_length_sq = 1.0 / (link_length * link_length)
     min_ratio = np.inf
     for leg in range(3):
-        cx, cy = _joint_offset(geometry, leg, cos_phi, sin_phi)
-        ux = geometry.guide_directions[leg, 0]
-        uy = geometry.guide_directions[leg, 1]
+        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
+        ux = directions[leg, 0]
+        uy = directions[leg, 1]
         ecx = -cy
         ecy = cx
-        dx = pose[0] + cx - geometry.guide_points[leg, 0] - q[leg] * ux
-        dy = pose[1] + cy - geometry.guide_points[leg, 1] - q[leg] * uy
+        dx = pose[0] + cx - points[leg, 0] - q[leg] * ux
+        dy = pose[1] + cy - points[leg, 1] - q[leg] * uy
         delta = dx * ux + dy * uy
         if abs(delta) < abs(min_ratio) * link_length:
             min_ratio = delta / link_length
@@ -248,7 +257,7 @@ def velocity_maps_into(
     return min_ratio
 
 
-@jit
+@jit(inline=True)
 def forward_kinematics_into(geometry, q, guess, pose_out, tolerance, max_iterations):
     """Platform pose of the slider positions ``q`` by Newton iteration on the inverse kinematics.
 
@@ -304,21 +313,24 @@ def forward_kinematics_into(geometry, q, guess, pose_out, tolerance, max_iterati
     return STATUS_FK_NOT_CONVERGED, max_iterations
 
 
-@jit
+@jit(inline=True)
 def jacobian_into(geometry, pose, q, jac):
     """``J_P`` (3, 3) of the consistent pair ``(X, q)``, written into ``jac``.
 
     Returns the smallest ``|delta_i| / L`` (0 means ``J_P`` does not exist).
     """
+    # Record fields read once per call, not once per leg.
+    points, directions = geometry.guide_points, geometry.guide_directions
+    joints = geometry.platform_joints
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     smallest = np.inf
     for leg in range(3):
-        cx, cy = _joint_offset(geometry, leg, cos_phi, sin_phi)
-        ux = geometry.guide_directions[leg, 0]
-        uy = geometry.guide_directions[leg, 1]
-        dx = pose[0] + cx - geometry.guide_points[leg, 0] - q[leg] * ux
-        dy = pose[1] + cy - geometry.guide_points[leg, 1] - q[leg] * uy
+        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
+        ux = directions[leg, 0]
+        uy = directions[leg, 1]
+        dx = pose[0] + cx - points[leg, 0] - q[leg] * ux
+        dy = pose[1] + cy - points[leg, 1] - q[leg] * uy
         delta = dx * ux + dy * uy
         smallest = min(smallest, abs(delta) / geometry.link_length)
         jac[leg, 0] = dx / delta

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
+import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -117,18 +118,24 @@ def run_stepped_loop(
     ``plant_model`` supplies the health checks (geometry and limits) of the platform state.
     """
     n = references.pose.shape[0]
+    sample = None
     for k in range(n):
-        status, detail, control, leg = control_sample(
+        arguments = (
             k,
             plant_model,
-            np.ascontiguousarray(plant.platform_state()),
-            np.ascontiguousarray(plant.joint_state()),
+            np.ascontiguousarray(plant.platform_state(), dtype=float),
+            np.ascontiguousarray(plant.joint_state(), dtype=float),
             sensor,
             params,
             state,
             references,
             log,
         )
+        if sample is None:
+            # The compiled sample for these argument types, resolved once: numba's dispatch
+            # would type the records again at every call (half the cost of a sample).
+            sample = control_sample.compile(tuple(numba.typeof(a) for a in arguments))
+        status, detail, control, leg = sample(*arguments)
         if status != RunStatus.COMPLETED:
             return LoopOutcome(status, k, detail, control, leg)
         if k == n - 1:
