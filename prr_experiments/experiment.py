@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from prr_experiments.config.build import (
     ConfigError,
@@ -20,6 +20,8 @@ from prr_experiments.config.build import (
     build_trajectory,
     check_config,
 )
+from prr_experiments.config.checks import plain, shown
+from prr_experiments.config.schema import defaults_of
 from prr_experiments.control import Controller
 from prr_experiments.metrics import run_metrics
 from prr_experiments.robot import PRRRobot
@@ -80,9 +82,34 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
         setup = prepare_run(robot, controller, trajectory, settings, payload)
     except RunSetupError as error:
         if error.key == "trajectory":
-            raise ConfigError(f"trajectory {cfg.trajectory.name!r}: {error}") from error
+            raise ConfigError(_unusable_trajectory(cfg, error)) from error
         raise ConfigError(str(error)) from error
     return BuiltExperiment(robot, trajectory, controller, settings, payload, setup)
+
+
+def _changed_keys(cfg: DictConfig, group: str) -> list[str]:
+    """``key = value`` of the keys of ``group`` that differ from their schema's defaults."""
+    node = cfg[group]
+    defaults = defaults_of(OmegaConf.get_type(node))
+    changed = []
+    for key in node:
+        value = plain(node[key])
+        default = defaults.get(key)
+        default = list(default) if isinstance(default, tuple) else default
+        if key != "name" and not isinstance(value, dict) and value != default:
+            changed.append(f"{group}.{key} = {shown(value)}")
+    return changed
+
+
+def _unusable_trajectory(cfg: DictConfig, error: Exception) -> str:
+    """The reference leaves the usable workspace: name the settings that put it there."""
+    changed = _changed_keys(cfg, "trajectory") + _changed_keys(cfg, "robot")
+    cause = f" (set: {'; '.join(changed)})" if changed else ""
+    return (
+        f"trajectory {cfg.trajectory.name!r} is not allowed with this robot{cause}: {error}; "
+        "allowed: a reference that stays in the robot's workspace, off its singularities and "
+        "inside its strokes"
+    )
 
 
 def run_experiment(cfg: DictConfig) -> ExperimentOutcome:

@@ -38,8 +38,13 @@ def control_effort(time: np.ndarray, torque: np.ndarray) -> float:
 
 
 def relative_error(estimate: np.ndarray, truth: np.ndarray) -> np.ndarray:
-    """``(estimate - truth) / |truth|`` elementwise."""
-    return (np.asarray(estimate) - np.asarray(truth)) / np.abs(truth)
+    """``(estimate - truth) / |truth|`` elementwise; NaN where the truth is 0 (undefined)."""
+    estimate = np.asarray(estimate, dtype=float)
+    truth = np.asarray(truth, dtype=float)
+    scale = np.abs(truth)
+    out = np.full(np.broadcast(estimate, truth).shape, np.nan)
+    np.divide(estimate - truth, scale, out=out, where=scale > 0)
+    return out
 
 
 def axis_key(axis: str, statistic: str) -> str:

@@ -11,6 +11,7 @@ the jobs before it ran; :func:`check_overrides` refuses the whole sweep up front
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
 import typing
 from importlib import resources
@@ -27,6 +28,7 @@ from prr_experiments.config.checks import unknown_key_message
 _SCHEMA_ENTRY = re.compile(r"^/schema/(\w+)/(\w+)@_here_$")
 
 
+@functools.cache
 def _primary_defaults() -> dict[str, str]:
     """The default option of each group (``conf/config.yaml``)."""
     text = resources.files("prr_experiments.conf").joinpath("config.yaml").read_text()
@@ -37,6 +39,7 @@ def _primary_defaults() -> dict[str, str]:
     return chosen
 
 
+@functools.cache
 def option_schemas() -> dict[str, dict[str, type]]:
     """The schema of every shipped option, read from the defaults list of its YAML."""
     root = Path(str(resources.files("prr_experiments.conf")))
@@ -74,6 +77,31 @@ def _values(override) -> list[str]:
     return [str(override.value())]
 
 
+def _field_type(schema_type: type, path: list[str]):
+    fields = _fields(schema_type)
+    hint = fields[path[0]]
+    if len(path) > 1 and dataclasses.is_dataclass(hint):
+        return _field_type(hint, path[1:])
+    return hint
+
+
+def _bad_bool(key: str, override) -> str | None:
+    """OmegaConf reads any integer as a bool (-1 is true); only true/false, 1/0 are meant."""
+    values = list(override.sweep_iterator()) if override.is_sweep_override() else [override.value()]
+    for value in values:
+        if (
+            isinstance(value, bool)
+            or value in (0, 1)
+            or (
+                isinstance(value, str)
+                and value.lower() in ("true", "false", "yes", "no", "on", "off")
+            )
+        ):
+            continue
+        return f"{key} = {value!r} is not allowed: true or false"
+    return None
+
+
 def check_overrides(overrides: list[str]) -> str | None:
     """The first problem with the command line's overrides, or None.
 
@@ -104,6 +132,11 @@ def check_overrides(overrides: list[str]) -> str | None:
             if schema_type is None:
                 continue
             missing = _missing_key(schema_type, rest.split("."))
+            if missing is None:
+                hint = str(_field_type(schema_type, rest.split(".")))
+                if "bool" in hint and (problem := _bad_bool(key, override)):
+                    return problem
+                continue
             if missing is not None:
                 _, owner = missing
                 prefix = key[: key.rfind(".")]
