@@ -75,11 +75,21 @@ def _remove_failed_run_dir(run_dir: Path) -> None:
         shutil.rmtree(run_dir, ignore_errors=True)
 
 
+def _finished_metrics(path: Path) -> dict | None:
+    """The metrics of a job that finished before, None if it has to run (no file, or a file
+    that a killed job left unreadable)."""
+    try:
+        metrics = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None
+    return metrics if isinstance(metrics, dict) and "status" in metrics else None
+
+
 def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
     """One job: run, write outputs, print the summary; return the sweep objective."""
     finished = run_dir / "metrics.json"
-    if multirun and cfg.resume and finished.exists():
-        metrics = json.loads(finished.read_text())
+    metrics = _finished_metrics(finished) if multirun and cfg.resume else None
+    if metrics is not None:
         print(f"prr-run: job {run_dir.name}: finished before ({metrics.get('status')}), skipped")
         value = metrics.get(cfg.objective)
         return (

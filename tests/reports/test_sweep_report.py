@@ -191,3 +191,20 @@ def test_benefit_is_broken_down_by_the_as_gains(tmp_path):
     ratios = pairs.set_index("controller.Gamma")["ratio x max"]
     assert sorted(ratios.index) == [0.5, 2.0]  # A-S at Gamma = 0 is the plain-adaptive partner
     assert ratios[2.0] < ratios[0.5] < 1.0  # more synchronization, more benefit on this move
+
+
+def test_resume_reruns_a_job_whose_metrics_are_truncated(tmp_path):
+    overrides = [
+        "--multirun",
+        "controller=pd",
+        "controller.K_p=1e5,2e5",
+        f"hydra.sweep.dir={tmp_path}/sweep",
+        "report.enabled=false",
+    ]
+    assert run_cli(overrides, cwd=tmp_path).returncode == 0
+    truncated = tmp_path / "sweep" / "0" / "metrics.json"
+    truncated.write_text(truncated.read_text()[:40])
+    resumed = run_cli([*overrides, "resume=true"], cwd=tmp_path)
+    assert resumed.returncode == 0, resumed.stderr
+    assert resumed.stdout.count("finished before (completed), skipped") == 1
+    assert json.loads(truncated.read_text())["status"] == "completed"
