@@ -94,9 +94,7 @@ def filtered_acceleration(params, state, q_dot):
 
 
 @jit(inline=True)
-def printed_as_law(
-    params, state, reference, q_d_dot, q_d_ddot, q_dot, jac, jac_rate, tracking, tracking_rate, eps
-):
+def printed_as_law(params, state, reference, motion):
     """Eqs. 10-12 as printed: ``(e*, u, u_dot)``.
 
     ``e* = e + Gamma eps``, ``u = q_d_dot - Gamma e_dot - Lambda e*``. ``u_dot`` needs
@@ -105,11 +103,14 @@ def printed_as_law(
     """
     gamma = params.sync.Gamma
     lam = params.sync.Lambda
+    tracking, tracking_rate, eps = motion.tracking, motion.tracking_rate, motion.synchronization
+    q_d_dot, q_d_ddot = motion.q_d_dot, motion.q_d_ddot
+    jac, jac_rate = motion.jacobian, motion.jacobian_rate
     coupled = tracking + gamma * eps  # e* (eq. 10)
     ref_rate = q_d_dot - gamma * tracking_rate - lam * coupled  # u (eq. 11)
     accel = q_d_ddot
     if params.sync.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE:
-        accel = filtered_acceleration(params, state, q_dot)
+        accel = filtered_acceleration(params, state, motion.q_dot)
     sync_rate = params.sync.K_C * (accel - jac_rate @ reference.rate - jac @ reference.accel)
     coupled_rate = tracking_rate + gamma * sync_rate
     ref_accel = q_d_ddot - gamma * (accel - q_d_ddot) - lam * coupled_rate
@@ -117,9 +118,7 @@ def printed_as_law(
 
 
 @jit(inline=True)
-def lyapunov_as_law(
-    params, state, reference, q_d_dot, q_d_ddot, jac, jac_rate, tracking, tracking_rate, eps
-):
+def lyapunov_as_law(params, state, reference, motion):
     """The A-S variant whose Lyapunov argument holds: ``(e*, u, u_dot)``.
 
     ``e* = e + Gamma sigma`` with ``sigma`` the integral of ``eps`` (kept in ``state``); the
@@ -130,6 +129,9 @@ def lyapunov_as_law(
     gamma = params.sync.Gamma
     lam = params.sync.Lambda
     sync_gain = params.sync.K_C
+    tracking, tracking_rate, eps = motion.tracking, motion.tracking_rate, motion.synchronization
+    q_d_dot, q_d_ddot = motion.q_d_dot, motion.q_d_ddot
+    jac, jac_rate = motion.jacobian, motion.jacobian_rate
     sigma = state.sync_integral
     if state.samples[0] == 0:
         # sigma integrates eps = K_C (e_dot + ...): start it at K_C e so that an initial

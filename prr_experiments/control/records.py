@@ -137,6 +137,19 @@ class ReferenceSample(NamedTuple):
     accel: np.ndarray  # X_d_ddot
 
 
+class JointMotion(NamedTuple):
+    """The joint-space motion one sample's control law works on (each (3,) unless noted)."""
+
+    q_dot: np.ndarray  # measured q_dot (m/s)
+    q_d_dot: np.ndarray  # desired q_dot
+    q_d_ddot: np.ndarray  # desired q_ddot (m/s^2)
+    tracking: np.ndarray  # e = q - q_d (m)
+    tracking_rate: np.ndarray  # e_dot
+    synchronization: np.ndarray  # eps (eq. 8)
+    jacobian: np.ndarray  # (3, 3) J_P at the controller's pose estimate
+    jacobian_rate: np.ndarray  # (3, 3) its rate
+
+
 class ControlSignals(NamedTuple):
     """One sample's output of a controller step (each (3,), SI units)."""
 

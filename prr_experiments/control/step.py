@@ -19,7 +19,7 @@ from prr_experiments.control.laws import (
     pd_law,
     printed_as_law,
 )
-from prr_experiments.control.records import ControlLaw, ControlStatus, EstimatorMode
+from prr_experiments.control.records import ControlLaw, ControlStatus, EstimatorMode, JointMotion
 from prr_experiments.robot.dynamics import new_state_terms, regressor_into
 from prr_experiments.robot.geometry import N_PARAMETERS
 
@@ -75,6 +75,10 @@ def controller_step(params, state, reference, q, q_dot, signals):
     tracking_rate = q_dot - q_d_dot
     # eps = K_C (e_dot + J_P (J_P^-1 - J_Pd^-1) q_d_dot) = K_C (q_dot - J_P(q) X_d_dot)  (eq. 8)
     synchronization = params.sync.K_C * (q_dot - jac @ reference.rate)
+    motion = JointMotion(
+        q_dot, q_d_dot, q_d_ddot, tracking, tracking_rate, synchronization, jac,
+        measured.jacobian_rate,
+    )  # fmt: skip
     coupled = tracking.copy()
     sliding = np.zeros(3)
     regressor = np.zeros((3, N_PARAMETERS))
@@ -82,32 +86,9 @@ def controller_step(params, state, reference, q, q_dot, signals):
         force = pd_law(params, reference, desired, tracking, tracking_rate)
     else:
         if params.law == ControlLaw.AS_LYAPUNOV:
-            coupled, ref_rate, ref_accel = lyapunov_as_law(
-                params,
-                state,
-                reference,
-                q_d_dot,
-                q_d_ddot,
-                jac,
-                measured.jacobian_rate,
-                tracking,
-                tracking_rate,
-                synchronization,
-            )
+            coupled, ref_rate, ref_accel = lyapunov_as_law(params, state, reference, motion)
         else:
-            coupled, ref_rate, ref_accel = printed_as_law(
-                params,
-                state,
-                reference,
-                q_d_dot,
-                q_d_ddot,
-                q_dot,
-                jac,
-                measured.jacobian_rate,
-                tracking,
-                tracking_rate,
-                synchronization,
-            )
+            coupled, ref_rate, ref_accel = printed_as_law(params, state, reference, motion)
         sliding = q_dot - ref_rate  # r (eq. 12, first line)
         regressor_into(measured, ref_rate, ref_accel, regressor)
         force = (

@@ -47,7 +47,8 @@ def swept_variables(frame: pd.DataFrame) -> list[str]:
     """Config columns (``cfg.*``) that take more than one value across the runs.
 
     A ``name`` key that is one-to-one with another varying key of its group (a payload's name
-    and its mass) is dropped in favour of that key.
+    and its mass) is dropped in favour of that key; a key that is null where its option does
+    not have it varies only if it takes several values where it is set.
 
     Parameters
     ----------
@@ -60,7 +61,9 @@ def swept_variables(frame: pd.DataFrame) -> list[str]:
         The varying columns, in the frame's column order.
     """
     columns = [c for c in frame.columns if c.startswith("cfg.") and not c.startswith("cfg.hydra")]
-    varying = [c for c in columns if frame[c].astype(str).nunique() > 1]
+    # Keys that only some options have (K_p for PD, K_r for the others) are null elsewhere:
+    # being present in some runs is not being swept.
+    varying = [c for c in columns if frame[c].dropna().astype(str).nunique() > 1]
     keep = []
     for column in varying:
         if column.endswith(".name") and column != CONTROLLER_COLUMN:
@@ -185,6 +188,10 @@ def controller_medians(frame: pd.DataFrame) -> pd.DataFrame:
     magnitudes = done.assign(**{label: done[key].abs() for label, key in MAGNITUDES.items()})
     shown = [HEADLINE, *MAGNITUDES, "torque_max_Nm"]
     if CONTROLLER_COLUMN in done:
+        # A-S at Gamma = 0 is plain adaptive control: shown as such, not among the A-S runs.
+        zero_gamma = plain_adaptive(done) & (done[CONTROLLER_COLUMN] == "as")
+        labels = done[CONTROLLER_COLUMN].where(~zero_gamma, "as, Gamma = 0 (plain adaptive)")
+        magnitudes = magnitudes.assign(**{CONTROLLER_COLUMN: labels})
         return magnitudes.groupby([CONTROLLER_COLUMN])[shown].median().reset_index()
     return magnitudes[shown].median().to_frame().T
 
