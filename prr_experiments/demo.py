@@ -11,11 +11,11 @@ import argparse
 
 import numpy as np
 
+from prr_experiments.paper import TABLE_2
 from prr_experiments.robot import PRRRobot
 from prr_experiments.trajectories import paper
 
 #: Paper Table 2, "Maximum torque" (N*m), from the closed-loop A-S simulation.
-PAPER_MAX_TORQUE = 8.532
 
 
 def move_torques(robot: PRRRobot, trajectory, dt: float = 1e-5):
@@ -48,7 +48,7 @@ def main(argv: list[str] | None = None) -> None:
     print(
         f"  peak motor torque of the paper's move (inverse dynamics, dt = {args.dt:g} s): "
         f"{torques[sample, motor]:+.3f} N*m on motor {motor + 1} "
-        f"at t = {times[sample] * 1e3:.2f} ms (paper Table 2: {PAPER_MAX_TORQUE} N*m)"
+        f"at t = {times[sample] * 1e3:.2f} ms (paper Table 2: {TABLE_2['torque_max_Nm']} N*m)"
     )
 
 

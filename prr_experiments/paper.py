@@ -17,6 +17,3 @@ TABLE_2 = {
     "phi_err_max_deg": -0.324,
     "torque_max_Nm": 8.532,
 }
-
-#: Gains of section IV ("through trials ... found to achieve the best accuracy").
-PAPER_GAINS = {"K_r": 18.0, "K_e": 50.4, "Gamma": 1.03, "Lambda": 0.04}

@@ -1,7 +1,7 @@
 """``prr-bench [--json PATH] [--sweep-runs N] [--no-sweep]``.
 
 Times, in one process, the compiled core and the plain-numpy reference of
-:mod:`prr_experiments.bench.reference` on the same work, and prints the ratios:
+:mod:`prr_experiments.bench.numpy_twin` on the same work, and prints the ratios:
 
 * one plant derivative ``d/dt (X, X_dot)``;
 * one controller step (A-S, composite estimator: FK, regressor, estimator update);
@@ -30,7 +30,7 @@ import numpy as np
 
 from prr_experiments import trajectories as tr
 from prr_experiments._jit import jit
-from prr_experiments.bench.reference import NumpyController, NumpyModel, numpy_closed_loop
+from prr_experiments.bench.numpy_twin import NumpyController, NumpyModel, numpy_closed_loop
 from prr_experiments.control import as_controller
 from prr_experiments.control.records import ReferenceSample, new_signals
 from prr_experiments.control.step import controller_step

@@ -1,4 +1,5 @@
 import json
+import subprocess
 
 import numpy as np
 import pandas as pd
@@ -6,6 +7,7 @@ import pytest
 
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.paper import TABLE_2
+from tests.cli.conftest import BIN
 
 
 def _only_run_dir(root):
@@ -58,10 +60,21 @@ def test_help_lists_groups_and_cfg_job_prints_the_config(cli):
     assert not (cli.cwd / "outputs").exists()
 
 
-def test_shell_completion_script(cli):
-    process = cli("-sc", "install=bash")
-    assert process.returncode == 0
-    assert "complete" in process.stdout and "prr-run" in process.stdout
+def test_shell_completion_completes_groups_and_keys(cli):
+    """The installed bash completion asks ``prr-run -sc query=bash`` for candidates."""
+    install = cli("-sc", "install=bash")
+    assert install.returncode == 0 and "query=bash" in install.stdout
+    bin_dir = str(BIN)
+    env = {"PATH": f"{bin_dir}:/usr/bin:/bin", "COMP_LINE": "prr-run controller="}
+    groups = subprocess.run(
+        [str(BIN / "prr-run"), "-sc", "query=bash"], env=env, capture_output=True, text=True
+    )
+    assert groups.stdout.split() == ["controller=adaptive", "controller=as", "controller=pd"]
+    env["COMP_LINE"] = "prr-run controller=pd controller.K"
+    keys = subprocess.run(
+        [str(BIN / "prr-run"), "-sc", "query=bash"], env=env, capture_output=True, text=True
+    )
+    assert sorted(keys.stdout.split()) == ["controller.K_d=", "controller.K_p="]
 
 
 def test_user_config_dir_adds_options(cli, tmp_path):

@@ -3,9 +3,13 @@
 import json
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 
-from prr_experiments.reports.paper import paper_numbers, render
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from prr_experiments.reports.paper import paper_numbers, render  # noqa: E402
 
 REPORT = Path(__file__).resolve().parents[2] / "reports" / "paper"
 
@@ -28,5 +32,12 @@ def test_regenerated_numbers_match_the_committed_report():
         np.testing.assert_allclose(fresh_flat[key], value, rtol=1e-6, atol=1e-9, err_msg=key)
     # The committed text is the rendering of those numbers, figures included.
     assert (REPORT / "report.md").read_text() == render(committed)
-    for name in ("fig2_pose.png", "fig3_pose_error.png", "fig4_torque.png"):
-        assert (REPORT / "figures" / name).stat().st_size > 10_000
+    images = {
+        name: plt.imread(REPORT / "figures" / name)
+        for name in ("fig2_pose.png", "fig3_pose_error.png", "fig4_torque.png")
+    }
+    for name, image in images.items():
+        assert image.ndim == 3 and min(image.shape[:2]) > 300, name  # a real picture
+        assert image[..., :3].std() > 0.05, name  # with content, not a blank canvas
+    pictures = list(images.values())
+    assert not any(np.array_equal(a, b) for i, a in enumerate(pictures) for b in pictures[i + 1 :])

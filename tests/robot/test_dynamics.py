@@ -4,7 +4,7 @@ from hypothesis import strategies as st
 
 from prr_experiments.robot import PRRRobot, RobotParameters
 from tests.conftest import pose_rates, workspace_poses
-from tests.robot.reference import body_positions
+from tests.robot.independent_geometry import body_positions
 
 DEG = np.pi / 180
 POSE = np.array([0.012, -0.004, 40 * DEG])

@@ -13,7 +13,7 @@ from prr_experiments.robot import (
     UnreachablePoseError,
 )
 from tests.conftest import pose_rates, workspace_poses
-from tests.robot.reference import body_positions
+from tests.robot.independent_geometry import body_positions
 
 DEG = np.pi / 180
 

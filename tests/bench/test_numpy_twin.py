@@ -4,7 +4,7 @@ import numpy as np
 from hypothesis import given, settings
 
 from prr_experiments import trajectories as tr
-from prr_experiments.bench.reference import NumpyController, NumpyModel, numpy_closed_loop
+from prr_experiments.bench.numpy_twin import NumpyController, NumpyModel, numpy_closed_loop
 from prr_experiments.control import EstimatorSettings, as_controller, pd_controller
 from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
 from prr_experiments.sim import (
