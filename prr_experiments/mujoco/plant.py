@@ -17,7 +17,7 @@ import numpy as np
 
 from prr_experiments.mujoco.mjcf import build_mjcf, joint_state
 from prr_experiments.robot import PRRRobot
-from prr_experiments.sim.records import PayloadSchedule
+from prr_experiments.sim.records import PlantModel
 
 try:
     import mujoco
@@ -37,19 +37,24 @@ class MujocoPlant:
     Parameters
     ----------
     robot : PRRRobot
-        Geometry and parameters; the platform's mass and inertia come from ``payload``.
-    payload : PayloadSchedule
-        The true parameters over the run: the platform's mass and inertia are
-        ``theta[0]`` and ``theta[1]`` (payload included), changed at ``step_index``.
-    initial_state : array_like, shape (6,)
-        ``(X, X_dot)`` at the first sample.
+        Geometry and parameters; the platform's mass and inertia come from the payload.
+    plant : PlantModel
+        The true plant: ``payload`` (the platform's mass and inertia are ``theta[0]`` and
+        ``theta[1]``, payload included, changed at ``step_index``), the viscous friction of each
+        slider (its joint damping), the disturbance (held forces on the slider joints and the
+        platform's joints). Coulomb, Stribeck and LuGre friction and actuator lag are not
+        modelled here (``prepare_run`` refuses them).
+    initial_state : array_like, shape (6,) or (9,)
+        ``(X, X_dot, ...)`` at the first sample.
     period : float
         Control period (s), MuJoCo's time step.
     """
 
-    def __init__(self, robot: PRRRobot, payload: PayloadSchedule, initial_state, period: float):
+    def __init__(self, robot: PRRRobot, plant: PlantModel, initial_state, period: float):
         self.robot = robot
-        self.payload = payload
+        self.payload = plant.payload
+        self.disturbance = plant.disturbance
+        payload = plant.payload
         self.ratio = robot.parameters.transmission_ratio
         loaded = replace(
             robot,
@@ -70,7 +75,14 @@ class MujocoPlant:
             [self.model.jnt_dofadr[joint(f"slider{i}").id] for i in (1, 2, 3)]
         )
         self.platform = self.model.body("platform").id
-        self.set_state(initial_state[:3], initial_state[3:])
+        self.platform_dof = np.array(
+            [
+                self.model.jnt_dofadr[joint(name).id]
+                for name in ("platform_x", "platform_y", "platform_phi")
+            ]
+        )
+        self.model.dof_damping[self.slider_dof] = plant.friction.viscous
+        self.set_state(initial_state[:3], initial_state[3:6])
         self.residuals = [self.residual()]
 
     def set_state(self, pose, pose_rate) -> None:
@@ -98,12 +110,17 @@ class MujocoPlant:
         slider_q_dot = self.data.qvel[self.slider_dof]
         return np.concatenate([slider_q, slider_q_dot])
 
-    def advance(self, k: int, force: np.ndarray) -> bool:
-        """Hold slider forces ``force`` (N) for one period (MuJoCo's ``ctrl`` is the motor
-        torque, ``force / (2 pi / l)``); records the largest loop residual."""
+    def advance(self, k: int, start: np.ndarray, target: np.ndarray) -> bool:
+        """Hold the motors' slider forces ``target`` (N) for one period (MuJoCo's ``ctrl`` is
+        the motor torque, ``force / (2 pi / l)``; actuator lag is not modelled here, so
+        ``start`` equals ``target``); records the largest loop residual."""
         if k == self.payload.step_index and self.payload.step_index > 0:
             self.set_platform(self.payload.theta_after[0], self.payload.theta_after[1])
-        self.data.ctrl[:] = np.asarray(force) / self.ratio
+        self.data.ctrl[:] = np.asarray(target) / self.ratio
+        # The platform's joints are x, y and phi, so the wrench is their generalized force.
+        self.data.qfrc_applied[:] = 0.0
+        self.data.qfrc_applied[self.slider_dof] = self.disturbance.slider_force[k]
+        self.data.qfrc_applied[self.platform_dof] = self.disturbance.platform_wrench[k]
         mujoco.mj_step(self.model, self.data)
         self.residuals.append(self.residual())
         return True

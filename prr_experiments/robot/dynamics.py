@@ -128,38 +128,60 @@ def combine_basis_into(theta, basis, out):
 
 
 @jit(inline=True)
-def platform_acceleration_into(terms, theta, pose_rate, force, accel_out, scratch):
-    """Forward dynamics ``X_ddot`` from filled terms and slider forces ``F_a`` (N).
+def joint_rate_into(terms, pose_rate, out):
+    """Slider velocities ``q_dot = J_P X_dot`` (3,) from filled terms."""
+    jac = terms.jacobian
+    for leg in range(3):
+        out[leg] = (
+            jac[leg, 0] * pose_rate[0] + jac[leg, 1] * pose_rate[1] + jac[leg, 2] * pose_rate[2]
+        )
+
+
+@jit(inline=True)
+def net_platform_acceleration_into(terms, theta, pose_rate, net_force, wrench, accel_out, scratch):
+    """Forward dynamics ``X_ddot`` from filled terms, the *net* force on each slider along its
+    guide (motor, friction and disturbance together, N) and a wrench on the platform
+    ``(F_x, F_y, M_z)`` (N, N, N*m): ``M X_ddot = J_P^T F_net + w - N X_dot``.
 
     ``scratch`` is a (4, 3, 3) work array. Returns ``False`` when ``M`` is singular.
     """
     jac = terms.jacobian
-    mk = terms.mass_basis
-    nk = terms.bias_basis
     mass = scratch[0]
     bias = scratch[1]
     mass_inv = scratch[2]
-    combine_basis_into(theta, mk, mass)
-    combine_basis_into(theta, nk, bias)
-    friction = theta[FRICTION_INDEX]
+    combine_basis_into(theta, terms.mass_basis, mass)
+    combine_basis_into(theta, terms.bias_basis, bias)
     rhs = scratch[3, 0]
-    joint_rate = scratch[3, 1]
-    for leg in range(3):
-        joint_rate[leg] = (
-            jac[leg, 0] * pose_rate[0] + jac[leg, 1] * pose_rate[1] + jac[leg, 2] * pose_rate[2]
-        )
     for r in range(3):
         total = 0.0
         for leg in range(3):
-            total += jac[leg, r] * (force[leg] - friction * joint_rate[leg])
+            total += jac[leg, r] * net_force[leg]
         for c in range(3):
             total -= bias[r, c] * pose_rate[c]
-        rhs[r] = total
+        rhs[r] = total + wrench[r]
     if inverse3_into(mass, mass_inv) == 0.0:
         return False
     for r in range(3):
         accel_out[r] = mass_inv[r, 0] * rhs[0] + mass_inv[r, 1] * rhs[1] + mass_inv[r, 2] * rhs[2]
     return True
+
+
+@jit(inline=True)
+def platform_acceleration_into(terms, theta, pose_rate, force, accel_out, scratch):
+    """Forward dynamics ``X_ddot`` from filled terms and slider forces ``F_a`` (N), with the
+    model's viscous friction ``f_v q_dot`` (``theta[5]``) and no other external force.
+
+    ``scratch`` is a (4, 3, 3) work array. Returns ``False`` when ``M`` is singular.
+    """
+    friction = theta[FRICTION_INDEX]
+    joint_rate = np.empty(3)
+    joint_rate_into(terms, pose_rate, joint_rate)
+    net = np.empty(3)
+    for leg in range(3):
+        net[leg] = force[leg] - friction * joint_rate[leg]
+    return net_platform_acceleration_into(
+        terms, theta, pose_rate, net, np.zeros(3), accel_out, scratch
+    )
 
 
 @jit(inline=True)

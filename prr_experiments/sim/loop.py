@@ -16,7 +16,7 @@ import numpy as np
 from prr_experiments._jit import jit
 from prr_experiments.control.records import ControlSignals, ControlStatus, ReferenceSample
 from prr_experiments.control.step import controller_step
-from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
+from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.robot.kinematics import (
     STATUS_OK,
     inverse_kinematics_into,
@@ -24,7 +24,13 @@ from prr_experiments.robot.kinematics import (
     leg_terms_into,
     platform_conditioning,
 )
-from prr_experiments.sim.records import LoopOutcome, PlantDetail, RunStatus
+from prr_experiments.sim.plant import (
+    command_motors,
+    friction_into,
+    motor_force_into,
+    rk4_period_into,
+)
+from prr_experiments.sim.records import LoopOutcome, PlantDetail, RunStatus, VelocitySource
 
 
 @jit
@@ -60,30 +66,39 @@ def plant_status(plant, plant_state):
 
 
 @jit
-def measure(sensor, k, period, q_true, q_dot_true, previous_q, q_out, q_dot_out):
+def measure(sensor, k, period, q_true, q_dot_true, previous_q, previous_q_dot, q_out, q_dot_out):
     """The sensor model at sample ``k``: measured ``q`` into ``q_out``, ``q_dot`` into
     ``q_dot_out``.
 
     Positions get ``sensor.position_noise[k]`` and are quantized to ``sensor.resolution``
-    (0: none); the velocity is the backward difference of the measured positions over one
-    ``period`` if ``sensor.difference_velocity`` (zero at the first sample, which is at rest),
-    else the true ``q_dot`` plus ``sensor.velocity_noise[k]``.
+    (0: none). The velocity is the true ``q_dot`` plus ``sensor.velocity_noise[k]``
+    (``EXACT``), the backward difference of the measured positions over one ``period``
+    (``DIFFERENCE``; zero at the first sample, which is at rest), or that difference through
+    the first-order low-pass of rate ``sensor.velocity_filter_rate`` whose last output is
+    ``previous_q_dot`` (``FILTERED_DIFFERENCE``).
     """
     resolution = sensor.resolution
+    source = sensor.velocity_source
+    alpha = math.exp(-sensor.velocity_filter_rate * period)
     for leg in range(3):
         value = q_true[leg] + sensor.position_noise[k, leg]
         if resolution > 0.0:
             value = resolution * np.round(value / resolution)
         q_out[leg] = value
-        if sensor.difference_velocity:
-            q_dot_out[leg] = 0.0 if k == 0 else (value - previous_q[leg]) / period
-        else:
+        if source == VelocitySource.EXACT:
             q_dot_out[leg] = q_dot_true[leg] + sensor.velocity_noise[k, leg]
+        else:
+            raw = 0.0 if k == 0 else (value - previous_q[leg]) / period
+            if source == VelocitySource.FILTERED_DIFFERENCE:
+                last = 0.0 if k == 0 else previous_q_dot[leg]
+                raw = alpha * last + (1.0 - alpha) * raw
+            q_dot_out[leg] = raw
 
 
 @jit
 def joint_state_into(geometry, plant_state, out):
-    """The true slider state of a platform-coordinate plant: ``out = (q, q_dot)`` (6,)."""
+    """The true slider state of a platform-coordinate plant: ``out = (q, q_dot)`` (6,) from
+    its ``(X, X_dot, ...)``."""
     q_true = out[:3]
     inverse_kinematics_into(geometry, plant_state[:3], q_true)
     jac = np.empty((3, 3))
@@ -119,10 +134,11 @@ def theta_at(payload, k):
 def control_sample(k, plant, plant_state, joint_state, sensor, params, state, references, log):
     """Everything that happens at sample ``k``: check the plant, measure, control, log.
 
-    ``plant_state`` is the platform state (for the health checks and the log) and
-    ``joint_state`` the plant's true ``(q, q_dot)``, which the sensor model measures (from our
+    ``plant_state`` is the plant's ``(X, X_dot, z)`` (for the health checks and the log) and
+    ``joint_state`` its true ``(q, q_dot)``, which the sensor model measures (from our
     inverse kinematics, or from another plant's own joints). Returns ``(status, plant_detail,
-    control_status, leg)``; row ``k`` of ``log`` is complete only on success.
+    control_status, leg)``; row ``k`` of ``log`` is complete only on success (but for
+    ``applied_force``, which the loop writes when it applies the motors' force).
     """
     status, detail, leg = plant_status(plant, plant_state)
     if status != RunStatus.COMPLETED:
@@ -130,7 +146,13 @@ def control_sample(k, plant, plant_state, joint_state, sensor, params, state, re
     log.pose[k, :] = plant_state[:3]
     log.pose_rate[k, :] = plant_state[3:6]
     log.q[k, :] = joint_state[:3]
+    log.q_dot[k, :] = joint_state[3:6]
+    bristle_rate = np.empty(3)
+    friction_into(
+        plant.friction, joint_state[3:6], plant_state[6:9], log.friction_force[k], bristle_rate
+    )
     previous = log.q_measured[k - 1] if k > 0 else log.q_measured[0]
+    previous_rate = log.q_dot_measured[k - 1] if k > 0 else log.q_dot_measured[0]
     measure(
         sensor,
         k,
@@ -138,6 +160,7 @@ def control_sample(k, plant, plant_state, joint_state, sensor, params, state, re
         joint_state[:3],
         joint_state[3:6],
         previous,
+        previous_rate,
         log.q_measured[k],
         log.q_dot_measured[k],
     )
@@ -159,40 +182,9 @@ def control_sample(k, plant, plant_state, joint_state, sensor, params, state, re
 
 
 @jit
-def rk4_period_into(geometry, theta, force, plant_state, period, substeps, terms):
-    """Advance ``plant_state`` (6,) over ``period`` with ``force`` (N) held, by fixed-step RK4.
-
-    Returns ``STATUS_OK`` or the kinematics status of a stage that left the reachable set.
-    """
-    h = period / substeps
-    scratch = np.empty((4, 3, 3))
-    k1 = np.empty(6)
-    k2 = np.empty(6)
-    k3 = np.empty(6)
-    k4 = np.empty(6)
-    stage = np.empty(6)
-    for _ in range(substeps):
-        status = plant_derivative_into(geometry, theta, plant_state, force, terms, scratch, k1)
-        if status != STATUS_OK:
-            return status
-        for j in range(6):
-            stage[j] = plant_state[j] + 0.5 * h * k1[j]
-        status = plant_derivative_into(geometry, theta, stage, force, terms, scratch, k2)
-        if status != STATUS_OK:
-            return status
-        for j in range(6):
-            stage[j] = plant_state[j] + 0.5 * h * k2[j]
-        status = plant_derivative_into(geometry, theta, stage, force, terms, scratch, k3)
-        if status != STATUS_OK:
-            return status
-        for j in range(6):
-            stage[j] = plant_state[j] + h * k3[j]
-        status = plant_derivative_into(geometry, theta, stage, force, terms, scratch, k4)
-        if status != STATUS_OK:
-            return status
-        for j in range(6):
-            plant_state[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-    return STATUS_OK
+def end_of_period_force(actuator, start, target, period, out):
+    """The motors' slider force at the end of a period (the next period's start)."""
+    motor_force_into(actuator, start, target, period, out)
 
 
 @jit
@@ -208,8 +200,8 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
         A fresh state (updated in place: it is the run's).
     references : References
         ``n`` samples.
-    initial_state : ndarray, shape (6,)
-        The plant's ``(X, X_dot)`` at the first sample (not modified).
+    initial_state : ndarray, shape (9,)
+        The plant's ``(X, X_dot, z)`` at the first sample (not modified).
     substeps : int
         RK4 steps per control period.
     log : RunLog
@@ -224,6 +216,8 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
     plant_state = initial_state.copy()
     joint_state = np.empty(6)
     terms = new_state_terms()
+    motor = np.zeros(3)  # the motors' slider force now (at rest before the first sample)
+    target = np.empty(3)
     for k in range(n):
         joint_state_into(plant.geometry, plant_state, joint_state)
         status, detail, control, leg = control_sample(
@@ -231,12 +225,15 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
         )
         if status != RunStatus.COMPLETED:
             return LoopOutcome(status, k, detail, control, leg)
+        command_motors(plant.actuator, log, k, motor, target)
         if k == n - 1:
             break
         kinematic = rk4_period_into(
-            plant.geometry,
+            plant,
             theta_at(plant.payload, k),
-            log.signals.force[k],
+            k,
+            motor,
+            target,
             plant_state,
             period,
             substeps,
@@ -246,6 +243,7 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
             return LoopOutcome(
                 RunStatus.LEFT_WORKSPACE, k + 1, PlantDetail.UNREACHABLE, ControlStatus.OK, -1
             )
+        end_of_period_force(plant.actuator, motor, target, period, motor)
     return LoopOutcome(RunStatus.COMPLETED, n, PlantDetail.NONE, ControlStatus.OK, -1)
 
 
@@ -253,7 +251,7 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
 def first_bad_pose(plant, poses):
     """Index of the first pose (rows of ``poses``, (n, 3)) that is unusable, with its status,
     detail and leg; ``(-1, COMPLETED, NONE, -1)`` if all are fine."""
-    state = np.zeros(6)
+    state = np.zeros(9)
     for k in range(poses.shape[0]):
         state[:3] = poses[k]
         status, detail, leg = plant_status(plant, state)

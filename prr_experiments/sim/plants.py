@@ -20,9 +20,15 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from prr_experiments.control.records import ControlStatus
-from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
+from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.robot.kinematics import STATUS_OK
-from prr_experiments.sim.loop import control_sample, joint_state_into, rk4_period_into, theta_at
+from prr_experiments.sim.loop import (
+    control_sample,
+    end_of_period_force,
+    joint_state_into,
+    theta_at,
+)
+from prr_experiments.sim.plant import STATE_SIZE, command_motors, rates_at_into, rk4_period_into
 from prr_experiments.sim.records import LoopOutcome, PlantDetail, PlantModel, RunStatus
 
 
@@ -35,9 +41,10 @@ class Plant(Protocol):
     def joint_state(self) -> np.ndarray:
         """The true ``(q, q_dot)`` now, shape (6,): what the sensors measure."""
 
-    def advance(self, k: int, force: np.ndarray) -> bool:
-        """Hold slider forces ``force`` (N) over the period from sample ``k``; False if the
-        plant left the reachable workspace."""
+    def advance(self, k: int, start: np.ndarray, target: np.ndarray) -> bool:
+        """Integrate over the period from sample ``k`` with the motors' slider forces going
+        from ``start`` toward ``target`` (N; equal without actuator lag); False if the plant
+        left the reachable workspace."""
 
 
 class ModelPlant:
@@ -45,7 +52,8 @@ class ModelPlant:
 
     def __init__(self, model: PlantModel, initial_state, period: float, substeps: int):
         self.model, self.period, self.substeps = model, period, substeps
-        self.state = np.array(initial_state, dtype=float)
+        self.state = np.zeros(STATE_SIZE)
+        self.state[: len(initial_state)] = initial_state
         self._terms = new_state_terms()
         self._joints = np.empty(6)
 
@@ -56,11 +64,13 @@ class ModelPlant:
         joint_state_into(self.model.geometry, self.state, self._joints)
         return self._joints
 
-    def advance(self, k: int, force: np.ndarray) -> bool:
+    def advance(self, k: int, start: np.ndarray, target: np.ndarray) -> bool:
         status = rk4_period_into(
-            self.model.geometry,
+            self.model,
             theta_at(self.model.payload, k),
-            np.ascontiguousarray(force, dtype=float),
+            k,
+            np.ascontiguousarray(start, dtype=float),
+            np.ascontiguousarray(target, dtype=float),
             self.state,
             self.period,
             self.substeps,
@@ -80,18 +90,22 @@ class ScipyPlant(ModelPlant):
         super().__init__(model, initial_state, period, 1)
         self.rtol, self.atol = rtol, atol
         self._scratch = np.empty((4, 3, 3))
-        self._derivative = np.empty(6)
+        self._derivative = np.empty(STATE_SIZE)
 
-    def advance(self, k: int, force: np.ndarray) -> bool:
+    def advance(self, k: int, start: np.ndarray, target: np.ndarray) -> bool:
         theta = theta_at(self.model.payload, k)
-        force = np.array(force, dtype=float)
+        start = np.array(start, dtype=float)
+        target = np.array(target, dtype=float)
 
-        def rhs(_t, y):
-            code = plant_derivative_into(
-                self.model.geometry,
+        def rhs(t, y):
+            code = rates_at_into(
+                self.model,
                 theta,
                 np.ascontiguousarray(y),
-                force,
+                start,
+                target,
+                float(t),
+                k,
                 self._terms,
                 self._scratch,
                 self._derivative,
@@ -119,6 +133,9 @@ def run_stepped_loop(
     """
     n = references.pose.shape[0]
     sample = None
+    actuator = plant_model.actuator
+    motor = np.zeros(3)
+    target = np.empty(3)
     for k in range(n):
         arguments = (
             k,
@@ -138,10 +155,12 @@ def run_stepped_loop(
         status, detail, control, leg = sample(*arguments)
         if status != RunStatus.COMPLETED:
             return LoopOutcome(status, k, detail, control, leg)
+        command_motors(actuator, log, k, motor, target)
         if k == n - 1:
             break
-        if not plant.advance(k, log.signals.force[k]):
+        if not plant.advance(k, motor, target):
             return LoopOutcome(
                 RunStatus.LEFT_WORKSPACE, k + 1, PlantDetail.UNREACHABLE, ControlStatus.OK, -1
             )
+        end_of_period_force(actuator, motor, target, params.period, motor)
     return LoopOutcome(RunStatus.COMPLETED, n, PlantDetail.NONE, ControlStatus.OK, -1)

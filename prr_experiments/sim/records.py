@@ -2,7 +2,9 @@
 a run logs, and how it ended.
 
 ``NamedTuple``s of arrays (numba compiles and caches them like structs). Time series are
-time-major, ``(n_samples, 3)`` for 3-vectors, SI units.
+time-major, ``(n_samples, 3)`` for 3-vectors, SI units. The plant's integration state is
+``(X, X_dot, z)``, shape (9,): the pose, its rate and the LuGre bristle deflection of each leg
+(zero and unused by the other friction laws).
 """
 
 from __future__ import annotations
@@ -39,6 +41,54 @@ class PlantDetail(IntEnum):
     PLATFORM = 6
 
 
+class FrictionLaw(IntEnum):
+    """The friction at each slider of the true plant (SPEC 13, docs/model.md)."""
+
+    VISCOUS = 0  # f_v v (friction=none: Table 1's viscous friction)
+    COULOMB = 1  # F_c tanh(v / v_c) + f_v v
+    STRIBECK = 2  # Simscape's translational friction
+    LUGRE = 3  # one bristle state per leg
+
+
+class VelocitySource(IntEnum):
+    """Where the measured slider velocity comes from."""
+
+    EXACT = 0  # the true q_dot (plus noise)
+    DIFFERENCE = 1  # backward difference of the measured q
+    FILTERED_DIFFERENCE = 2  # that difference through a first-order low-pass
+
+
+class FrictionModel(NamedTuple):
+    """Friction at each slider (per leg, each (3,), SI units)."""
+
+    law: int  # FrictionLaw
+    viscous: np.ndarray  # f_v (N s/m); LuGre's sigma_2
+    coulomb: np.ndarray  # F_c (N)
+    static: np.ndarray  # F_s (N), Stribeck and LuGre
+    stribeck_velocity: np.ndarray  # Stribeck: v_brk; LuGre: v_s (m/s)
+    coulomb_velocity: np.ndarray  # v_c of the smooth sign tanh(v / v_c) (m/s)
+    bristle_stiffness: np.ndarray  # LuGre sigma_0 (N/m)
+    bristle_damping: np.ndarray  # LuGre sigma_1 (N s/m)
+
+
+class Disturbance(NamedTuple):
+    """External forces, sampled at the control rate and held over each period (row k: the
+    period that starts at sample k)."""
+
+    slider_force: np.ndarray  # (n, 3) N on the sliders, along their guides
+    platform_wrench: np.ndarray  # (n, 3) (N, N, N*m) on the platform, fixed frame
+
+
+class ActuatorModel(NamedTuple):
+    """Between the controller's torque command and the slider force the plant receives."""
+
+    lag_rate: float  # 1 / T_a (1/s) of the first-order torque response; 0: no lag
+    delay_samples: int  # whole control periods between command and motor
+    gain: np.ndarray  # (3,) 1 + torque-constant error of each motor
+    torque_noise: np.ndarray  # (n, 3) N*m added to each held command
+    transmission_ratio: float  # 2 pi / l: slider force = ratio * torque (rad/m)
+
+
 class HealthLimits(NamedTuple):
     """Thresholds of the run-status checks on the plant's state."""
 
@@ -58,10 +108,14 @@ class PayloadSchedule(NamedTuple):
 
 
 class PlantModel(NamedTuple):
-    """What the compiled plant needs: its geometry, true parameters and health limits."""
+    """What the compiled plant needs: its geometry, true parameters, friction, external
+    forces, actuators and the health limits of the run statuses."""
 
     geometry: Geometry
     payload: PayloadSchedule
+    friction: FrictionModel
+    disturbance: Disturbance
+    actuator: ActuatorModel
     limits: HealthLimits
 
 
@@ -69,7 +123,8 @@ class SensorModel(NamedTuple):
     """Measurement model: noise (drawn before the run, seeded), quantization, velocity source."""
 
     resolution: float  # position quantum (m), 0 for none
-    difference_velocity: bool  # q_dot by backward difference of the measured q
+    velocity_source: int  # VelocitySource
+    velocity_filter_rate: float  # rad/s of the low-pass, FILTERED_DIFFERENCE only
     position_noise: np.ndarray  # (n, 3) m, added to the true q
     velocity_noise: np.ndarray  # (n, 3) m/s, added to the true q_dot (exact velocity only)
 
@@ -88,6 +143,9 @@ class RunLog(NamedTuple):
     pose: np.ndarray  # (n, 3) true X
     pose_rate: np.ndarray  # (n, 3) true X_dot
     q: np.ndarray  # (n, 3) true slider positions
+    q_dot: np.ndarray  # (n, 3) true slider velocities
+    applied_force: np.ndarray  # (n, 3) slider force from the motors at the sample (N)
+    friction_force: np.ndarray  # (n, 3) friction force on each slider at the sample (N)
     q_measured: np.ndarray  # (n, 3)
     q_dot_measured: np.ndarray  # (n, 3)
     theta_hat: np.ndarray  # (n, 6) the controller's estimate after the sample
@@ -112,6 +170,9 @@ def new_run_log(n: int) -> RunLog:
         pose=np.zeros((n, 3)),
         pose_rate=np.zeros((n, 3)),
         q=np.zeros((n, 3)),
+        q_dot=np.zeros((n, 3)),
+        applied_force=np.zeros((n, 3)),
+        friction_force=np.zeros((n, 3)),
         q_measured=np.zeros((n, 3)),
         q_dot_measured=np.zeros((n, 3)),
         theta_hat=np.zeros((n, 6)),

@@ -17,6 +17,9 @@ VECTOR_SIGNALS = {
     "pose_rate_desired": ("x_d_dot", "y_d_dot", "phi_d_dot"),
     "pose_estimate": ("x_hat", "y_hat", "phi_hat"),
     "q": ("q1", "q2", "q3"),
+    "q_dot": ("q1_dot", "q2_dot", "q3_dot"),
+    "applied_force": ("F_applied1", "F_applied2", "F_applied3"),
+    "friction_force": ("F_friction1", "F_friction2", "F_friction3"),
     "q_measured": ("q1_meas", "q2_meas", "q3_meas"),
     "q_dot_measured": ("q1_dot_meas", "q2_dot_meas", "q3_dot_meas"),
     "q_desired": ("q1_d", "q2_d", "q3_d"),
@@ -48,6 +51,9 @@ class SimulationResult:
     pose_rate_desired: np.ndarray
     pose_estimate: np.ndarray
     q: np.ndarray
+    q_dot: np.ndarray
+    applied_force: np.ndarray
+    friction_force: np.ndarray
     q_measured: np.ndarray
     q_dot_measured: np.ndarray
     q_desired: np.ndarray

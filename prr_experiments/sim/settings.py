@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 INTEGRATORS = ("rk4", "scipy")
 PLANTS = ("model", "mujoco")
-VELOCITY_SOURCES = ("exact", "difference")
+VELOCITY_SOURCES = ("exact", "difference", "filtered_difference")
 
 
 def _check(name: str, value: float, low: float, high: float, inclusive_low: bool = False) -> None:
@@ -31,11 +31,15 @@ class SensorSettings:
         Standard deviation of white noise on each slider velocity (m/s), ``velocity="exact"`` only.
     encoder_counts : int
         Motor encoder counts per revolution, 0 for none; quantizes ``q`` to ``lead / counts``.
-    velocity : {"exact", "difference"}
+    velocity : {"exact", "difference", "filtered_difference"}
         ``exact``: the true ``q_dot`` (plus noise); ``difference``: backward difference of the
-        measured positions over one control period (zero at the first sample, which is at rest).
+        measured positions over one control period (zero at the first sample, which is at
+        rest); ``filtered_difference``: that difference through a first-order low-pass of rate
+        ``velocity_filter_rate``.
     seed : int
         Seed of the noise generator (same seed, same run).
+    velocity_filter_rate : float
+        Corner of the velocity low-pass (rad/s), ``filtered_difference`` only.
     """
 
     position_noise: float = 0.0
@@ -43,6 +47,7 @@ class SensorSettings:
     encoder_counts: int = 0
     velocity: str = "exact"
     seed: int = 0
+    velocity_filter_rate: float = 2000.0
 
     def __post_init__(self) -> None:
         _check("sim.sensor.position_noise", self.position_noise, 0.0, 1e-2, inclusive_low=True)
@@ -57,6 +62,7 @@ class SensorSettings:
                 f"sim.sensor.velocity = {self.velocity!r} is not allowed; "
                 f"allowed: {list(VELOCITY_SOURCES)}"
             )
+        _check("sim.sensor.velocity_filter_rate", self.velocity_filter_rate, 0.0, 1e7)
 
 
 @dataclass(frozen=True)

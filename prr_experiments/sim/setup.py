@@ -18,7 +18,14 @@ from prr_experiments.control import Controller
 from prr_experiments.control.records import ControllerParams, EstimatorMode
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.model import _format_pose
+from prr_experiments.sim.effects import (
+    PlantEffects,
+    actuator_model,
+    disturbance_signals,
+    friction_model,
+)
 from prr_experiments.sim.loop import first_bad_pose
+from prr_experiments.sim.plant import STATE_SIZE
 from prr_experiments.sim.records import (
     HealthLimits,
     PayloadSchedule,
@@ -26,6 +33,7 @@ from prr_experiments.sim.records import (
     PlantModel,
     References,
     SensorModel,
+    VelocitySource,
 )
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
 from prr_experiments.trajectories import TrajectoryError
@@ -49,7 +57,7 @@ def detail_text(detail: int, leg: int) -> str:
 
 class RunSetupError(ValueError):
     """A run that cannot start; ``key`` names the setting at fault (``trajectory``,
-    ``sim.initial_offset``, ``sim.control_rate``)."""
+    ``sim.initial_offset``, ``sim.control_rate``, ``sim.plant``)."""
 
     def __init__(self, key: str, message: str):
         super().__init__(message)
@@ -71,14 +79,34 @@ def reference_samples(trajectory, times: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(np.hstack(trajectory.evaluate(times)))
 
 
-def plant_model(robot: PRRRobot, settings: SimSettings, payload: PayloadSchedule) -> PlantModel:
-    """The compiled plant of ``robot`` with the run's true parameters and health limits."""
+def plant_model(
+    robot: PRRRobot,
+    settings: SimSettings,
+    payload: PayloadSchedule,
+    effects: PlantEffects | None = None,
+    times: np.ndarray | None = None,
+    seed_offset: int = 0,
+) -> PlantModel:
+    """The compiled plant of ``robot``: the run's true parameters, its real-world effects over
+    the sample ``times`` (``seed_offset``: the replicate) and the health limits."""
+    effects = PlantEffects() if effects is None else effects
+    times = np.zeros(1) if times is None else times
+    period = settings.control_period
     limits = HealthLimits(
         float(robot.guide_singularity_threshold),
         float(robot.platform_singularity_threshold),
         float(settings.divergence_speed),
     )
-    return PlantModel(robot.geometry_record, payload, limits)
+    return PlantModel(
+        geometry=robot.geometry_record,
+        payload=payload,
+        friction=friction_model(effects.friction, robot.parameters.viscous_friction),
+        disturbance=disturbance_signals(effects.disturbance, times, period, seed_offset),
+        actuator=actuator_model(
+            effects.actuator, robot.parameters.transmission_ratio, times.size, seed_offset
+        ),
+        limits=limits,
+    )
 
 
 def payload_schedule(robot: PRRRobot, payload: PayloadSettings, period: float) -> PayloadSchedule:
@@ -106,10 +134,13 @@ def check_reference(robot: PRRRobot, settings: SimSettings, times, references) -
         )
 
 
-def sensor_model(settings: SimSettings, robot: PRRRobot, n: int) -> SensorModel:
-    """The sensors of ``settings.sensor`` over ``n`` samples, noise drawn from its seed."""
+def sensor_model(
+    settings: SimSettings, robot: PRRRobot, n: int, seed_offset: int = 0
+) -> SensorModel:
+    """The sensors of ``settings.sensor`` over ``n`` samples, noise drawn from its seed
+    (plus ``seed_offset``, the replicate)."""
     sensor = settings.sensor
-    rng = np.random.default_rng(sensor.seed)
+    rng = np.random.default_rng(sensor.seed + seed_offset)
     position_noise = np.zeros((n, 3))
     velocity_noise = np.zeros((n, 3))
     if sensor.position_noise > 0:
@@ -119,8 +150,17 @@ def sensor_model(settings: SimSettings, robot: PRRRobot, n: int) -> SensorModel:
     resolution = (
         robot.parameters.screw_lead / sensor.encoder_counts if sensor.encoder_counts else 0.0
     )
+    source = {
+        "exact": VelocitySource.EXACT,
+        "difference": VelocitySource.DIFFERENCE,
+        "filtered_difference": VelocitySource.FILTERED_DIFFERENCE,
+    }[sensor.velocity]
     return SensorModel(
-        float(resolution), sensor.velocity == "difference", position_noise, velocity_noise
+        float(resolution),
+        int(source),
+        float(sensor.velocity_filter_rate),
+        position_noise,
+        velocity_noise,
     )
 
 
@@ -144,8 +184,10 @@ class RunSetup:
     params : ControllerParams
         The controller's parameters for this run (torque limit of ``settings`` applied; the
         oracle's true parameters filled in).
-    initial_state : ndarray, shape (6,)
-        The plant's ``(X, X_dot)`` at the first sample.
+    initial_state : ndarray, shape (9,)
+        The plant's ``(X, X_dot, z)`` at the first sample (bristles at rest).
+    effects : PlantEffects
+        The plant's real-world effects.
     """
 
     robot: PRRRobot
@@ -159,6 +201,7 @@ class RunSetup:
     sensor: SensorModel
     params: ControllerParams
     initial_state: np.ndarray
+    effects: PlantEffects
 
     @property
     def theta_true(self) -> np.ndarray:
@@ -172,6 +215,7 @@ def prepare_run(
     trajectory,
     settings: SimSettings | None = None,
     payload: PayloadSettings | None = None,
+    effects: PlantEffects | None = None,
 ) -> RunSetup:
     """Check and assemble one run (nothing is simulated).
 
@@ -180,11 +224,14 @@ def prepare_run(
     RunSetupError
         The controller's period does not match ``settings.control_rate``; the reference leaves
         the usable workspace (``key`` ``"trajectory"``); the initial offset starts the plant at
-        an unusable pose.
+        an unusable pose; the MuJoCo plant cannot run the chosen effects.
     """
     settings = SimSettings() if settings is None else settings
     payload = PayloadSettings() if payload is None else payload
+    effects = PlantEffects() if effects is None else effects
     period = settings.control_period
+    if settings.plant == "mujoco" and (problem := effects.mujoco_problem()):
+        raise RunSetupError("sim.plant", f"sim.plant = 'mujoco' is not allowed with {problem}")
     if not math.isclose(controller.control_period, period, rel_tol=1e-12):
         raise RunSetupError(
             "sim.control_rate",
@@ -197,10 +244,11 @@ def prepare_run(
         check_reference(robot, settings, times, reference_array)
     except TrajectoryError as error:
         raise UnusableTrajectoryError("trajectory", str(error)) from error
-    initial_state = np.concatenate([reference_array[0, :3], reference_array[0, 3:6]])
+    initial_state = np.zeros(STATE_SIZE)
+    initial_state[:6] = reference_array[0, :6]
     if any(settings.initial_offset):
         initial_state[:3] += settings.initial_offset
-        initial_state[3:] = 0.0  # at rest, off the reference
+        initial_state[3:6] = 0.0  # at rest, off the reference
         try:
             robot.check_pose(initial_state[:3])
         except ValueError as error:
@@ -233,8 +281,9 @@ def prepare_run(
         times=times,
         reference_array=reference_array,
         references=references,
-        plant=plant_model(robot, settings, schedule),
+        plant=plant_model(robot, settings, schedule, effects, times),
         sensor=sensor_model(settings, robot, times.size),
         params=params,
         initial_state=initial_state,
+        effects=effects,
     )

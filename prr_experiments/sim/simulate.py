@@ -7,6 +7,7 @@ from prr_experiments.control.controllers import CONTROL_STATUS_TEXT
 from prr_experiments.control.records import ControlStatus
 from prr_experiments.robot import PRRRobot
 from prr_experiments.sim import loop
+from prr_experiments.sim.effects import PlantEffects
 from prr_experiments.sim.plants import ModelPlant, ScipyPlant, run_stepped_loop
 from prr_experiments.sim.records import LoopOutcome, RunStatus, new_run_log
 from prr_experiments.sim.result import SimulationResult
@@ -20,6 +21,7 @@ def simulate(
     trajectory,
     settings: SimSettings | None = None,
     payload: PayloadSettings | None = None,
+    effects: PlantEffects | None = None,
 ) -> SimulationResult:
     """Simulate the sampled-data closed loop of ``controller`` on the plant ``robot``.
 
@@ -33,8 +35,9 @@ def simulate(
         pose as its forward-kinematics warm start).
     trajectory
         Any trajectory of :mod:`prr_experiments.trajectories`.
-    settings, payload
-        Defaults: :class:`SimSettings` and no payload.
+    settings, payload, effects
+        Defaults: :class:`SimSettings`, no payload, the ideal plant (no friction but the
+        robot's viscous one, no disturbance, ideal actuators).
 
     Returns
     -------
@@ -48,7 +51,7 @@ def simulate(
         usable workspace, the initial offset is unusable, or the controller's sampling period
         does not match ``settings.control_rate``.
     """
-    return execute(prepare_run(robot, controller, trajectory, settings, payload))
+    return execute(prepare_run(robot, controller, trajectory, settings, payload, effects))
 
 
 def make_plant(setup: RunSetup):
@@ -59,7 +62,7 @@ def make_plant(setup: RunSetup):
     if settings.plant == "mujoco":
         from prr_experiments.mujoco.plant import MujocoPlant
 
-        return MujocoPlant(setup.robot, setup.plant.payload, setup.initial_state, period)
+        return MujocoPlant(setup.robot, setup.plant, setup.initial_state, period)
     if settings.integrator == "scipy":
         return ScipyPlant(setup.plant, setup.initial_state, period, settings.rtol, settings.atol)
     return ModelPlant(setup.plant, setup.initial_state, period, settings.substeps)
@@ -118,6 +121,9 @@ def assemble_result(setup: RunSetup, outcome: LoopOutcome, log, metadata) -> Sim
         pose_desired=setup.reference_array[:done, :3],
         pose_rate_desired=setup.reference_array[:done, 3:6],
         q=log.q[:done],
+        q_dot=log.q_dot[:done],
+        applied_force=log.applied_force[:done],
+        friction_force=log.friction_force[:done],
         q_measured=log.q_measured[:done],
         q_dot_measured=log.q_dot_measured[:done],
         theta_hat=log.theta_hat[:done],

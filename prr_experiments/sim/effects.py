@@ -1,0 +1,331 @@
+"""Real-world effects of the true plant (SPEC 13): friction, external disturbances, actuator
+response. Friendly, checked settings here; the compiled records they become
+(:class:`~prr_experiments.sim.records.FrictionModel`,
+:class:`~prr_experiments.sim.records.Disturbance`,
+:class:`~prr_experiments.sim.records.ActuatorModel`) are built by :func:`friction_model`,
+:func:`disturbance_signals` and :func:`actuator_model`. Every effect is off by default (the
+paper's experiment). Equations and default values: ``docs/model.md``, "Real-world effects".
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from prr_experiments.sim.records import ActuatorModel, Disturbance, FrictionLaw, FrictionModel
+
+FRICTION_LAWS = ("none", "coulomb", "stribeck", "lugre")
+DISTURBANCE_KINDS = ("none", "step", "impulse", "periodic", "white_noise")
+DISTURBANCE_TARGETS = ("sliders", "platform")
+
+
+def _legs(name: str, value, low: float = 0.0, strict: bool = False) -> tuple[float, ...]:
+    """Three finite values ``>= low`` (``> low`` if strict), one per leg."""
+    values = tuple(float(v) for v in np.broadcast_to(np.asarray(value, dtype=float), (3,)))
+    bad = [v for v in values if not math.isfinite(v) or (v <= low if strict else v < low)]
+    if bad:
+        relation = ">" if strict else ">="
+        raise ValueError(
+            f"{name} = {list(values)} is not allowed: three finite values {relation} {low:g}"
+        )
+    return values
+
+
+def _positive(name: str, value: float, unit: str = "") -> float:
+    if not (math.isfinite(value) and value > 0.0):
+        raise ValueError(
+            f"{name} = {value!r} is not allowed: a number > 0" + (f" ({unit})" if unit else "")
+        )
+    return float(value)
+
+
+@dataclass(frozen=True)
+class FrictionSettings:
+    """Friction at each slider (per leg; N, m/s). ``law`` ``none`` is the robot's own viscous
+    friction ``f_v`` (paper Table 1); the others replace it by their own law, with
+    ``viscous`` (None: the robot's ``f_v`` on each leg) as the viscous part.
+
+    Parameters
+    ----------
+    law : {"none", "coulomb", "stribeck", "lugre"}
+    coulomb : 3 floats
+        ``F_c`` (N).
+    static : 3 floats
+        ``F_s`` (N), Stribeck and LuGre (``F_s >= F_c``).
+    stribeck_velocity : 3 floats
+        Stribeck: the breakaway velocity ``v_brk``; LuGre: ``v_s`` (m/s).
+    coulomb_velocity : 3 floats
+        ``v_c`` of the Coulomb law's smooth sign ``tanh(v / v_c)`` (m/s); the Stribeck law uses
+        ``v_brk / 10`` (Simscape).
+    viscous : 3 floats, optional
+        ``f_v`` (N s/m); LuGre's ``sigma_2``.
+    bristle_stiffness, bristle_damping : 3 floats
+        LuGre's ``sigma_0`` (N/m) and ``sigma_1`` (N s/m).
+    """
+
+    law: str = "none"
+    coulomb: tuple[float, float, float] = (8.0, 10.0, 12.0)
+    static: tuple[float, float, float] = (10.4, 13.0, 15.6)
+    stribeck_velocity: tuple[float, float, float] = (0.005, 0.005, 0.005)
+    coulomb_velocity: tuple[float, float, float] = (0.001, 0.001, 0.001)
+    viscous: tuple[float, float, float] | None = None
+    bristle_stiffness: tuple[float, float, float] = (1e5, 1e5, 1e5)
+    bristle_damping: tuple[float, float, float] = (316.0, 316.0, 316.0)
+
+    def __post_init__(self) -> None:
+        if self.law not in FRICTION_LAWS:
+            raise ValueError(
+                f"friction.law = {self.law!r} is not allowed; allowed: {list(FRICTION_LAWS)}"
+            )
+        coulomb = _legs("friction.coulomb", self.coulomb)
+        static = _legs("friction.static", self.static)
+        _legs("friction.stribeck_velocity", self.stribeck_velocity, strict=True)
+        _legs("friction.coulomb_velocity", self.coulomb_velocity, strict=True)
+        _legs("friction.bristle_stiffness", self.bristle_stiffness, strict=True)
+        _legs("friction.bristle_damping", self.bristle_damping)
+        if self.viscous is not None:
+            _legs("friction.viscous", self.viscous)
+        if self.law in ("stribeck", "lugre") and any(
+            s < c for s, c in zip(static, coulomb, strict=True)
+        ):
+            raise ValueError(
+                f"friction.static = {list(static)} is not allowed: each >= friction.coulomb = "
+                f"{list(coulomb)} (the static force is the peak of the Stribeck curve)"
+            )
+        if self.law == "lugre" and any(s <= 0 for s in static):
+            raise ValueError(
+                f"friction.static = {list(static)} is not allowed: each > 0 (LuGre divides by "
+                "g(v) = F_c + (F_s - F_c) exp(-(v/v_s)^2))"
+            )
+
+
+def friction_model(settings: FrictionSettings, robot_viscous: float) -> FrictionModel:
+    """The compiled friction of the plant; ``robot_viscous`` is the robot's ``f_v``."""
+    law = {
+        "none": FrictionLaw.VISCOUS,
+        "coulomb": FrictionLaw.COULOMB,
+        "stribeck": FrictionLaw.STRIBECK,
+        "lugre": FrictionLaw.LUGRE,
+    }[settings.law]
+    viscous = (
+        np.full(3, float(robot_viscous))
+        if settings.law == "none" or settings.viscous is None
+        else np.array(settings.viscous, dtype=float)
+    )
+    return FrictionModel(
+        law=int(law),
+        viscous=viscous,
+        coulomb=np.array(settings.coulomb, dtype=float),
+        static=np.array(settings.static, dtype=float),
+        stribeck_velocity=np.array(settings.stribeck_velocity, dtype=float),
+        coulomb_velocity=np.array(settings.coulomb_velocity, dtype=float),
+        bristle_stiffness=np.array(settings.bristle_stiffness, dtype=float),
+        bristle_damping=np.array(settings.bristle_damping, dtype=float),
+    )
+
+
+@dataclass(frozen=True)
+class DisturbanceSettings:
+    """An external force, sampled at the control instants and held over each period.
+
+    Parameters
+    ----------
+    kind : {"none", "step", "impulse", "periodic", "white_noise"}
+    target : {"sliders", "platform"}
+        ``sliders``: a force along each guide (N); ``platform``: a wrench ``(F_x, F_y, M_z)``
+        on the platform, fixed frame (N, N, N*m).
+    legs : 3 floats
+        Scale of each component: a mask such as ``(1, 0, 0)`` hits leg 1 only (or, on the
+        platform, ``F_x`` only).
+    magnitude : float
+        Peak value (N, or N*m for ``M_z``); for white noise, the standard deviation.
+    start_time : float
+        Onset (s).
+    duration : float, optional
+        How long a step lasts (None: to the end) or an impulse lasts (s; None: one period).
+    frequency, phase : float
+        Periodic: ``magnitude sin(2 pi f (t - start) + phase)`` (Hz, rad).
+    bandwidth : float
+        White noise: first-order low-pass corner (Hz) of unit-variance Gaussian samples, each
+        component independent.
+    seed : int
+        Seed of the white noise.
+    """
+
+    kind: str = "none"
+    target: str = "sliders"
+    legs: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    magnitude: float = 0.0
+    start_time: float = 0.0
+    duration: float | None = None
+    frequency: float = 10.0
+    phase: float = 0.0
+    bandwidth: float = 100.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.kind not in DISTURBANCE_KINDS:
+            raise ValueError(
+                f"disturbance.kind = {self.kind!r} is not allowed; allowed: "
+                f"{list(DISTURBANCE_KINDS)}"
+            )
+        if self.target not in DISTURBANCE_TARGETS:
+            raise ValueError(
+                f"disturbance.target = {self.target!r} is not allowed; allowed: "
+                f"{list(DISTURBANCE_TARGETS)}"
+            )
+        values = tuple(float(v) for v in np.broadcast_to(np.asarray(self.legs, float), (3,)))
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(
+                f"disturbance.legs = {list(values)} is not allowed: three finite values"
+            )
+        for name in ("magnitude", "start_time", "phase"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(
+                    f"disturbance.{name} = {getattr(self, name)!r} is not allowed: finite"
+                )
+        if self.start_time < 0:
+            raise ValueError(
+                f"disturbance.start_time = {self.start_time!r} is not allowed: >= 0 (s)"
+            )
+        if self.duration is not None:
+            _positive("disturbance.duration", self.duration, "s")
+        _positive("disturbance.frequency", self.frequency, "Hz")
+        _positive("disturbance.bandwidth", self.bandwidth, "Hz")
+
+
+def _waveform(settings: DisturbanceSettings, times: np.ndarray, period: float, seed_offset: int):
+    """The (n, 3) disturbance components at the sample times, before the ``legs`` scale."""
+    n = times.size
+    after = times >= settings.start_time - 1e-12
+    if settings.kind == "none":
+        return np.zeros((n, 3))
+    if settings.kind in ("step", "impulse"):
+        duration = settings.duration
+        if duration is None:
+            duration = math.inf if settings.kind == "step" else period
+        on = after & (times < settings.start_time + duration - 1e-12)
+        return np.repeat(on[:, None], 3, axis=1) * settings.magnitude
+    if settings.kind == "periodic":
+        wave = np.sin(
+            2 * np.pi * settings.frequency * (times - settings.start_time) + settings.phase
+        )
+        return np.repeat((after * wave)[:, None], 3, axis=1) * settings.magnitude
+    rng = np.random.default_rng(settings.seed + seed_offset)
+    white = rng.standard_normal((n, 3))
+    keep = math.exp(-2 * math.pi * settings.bandwidth * period)
+    # y_k = a y_(k-1) + sqrt(1 - a^2) w_k keeps unit variance at every sample (stationary).
+    filtered = np.empty((n, 3))
+    filtered[0] = white[0]
+    gain = math.sqrt(1.0 - keep * keep)
+    for k in range(1, n):
+        filtered[k] = keep * filtered[k - 1] + gain * white[k]
+    return filtered * after[:, None] * settings.magnitude
+
+
+def disturbance_signals(
+    settings: DisturbanceSettings, times: np.ndarray, period: float, seed_offset: int = 0
+) -> Disturbance:
+    """The compiled disturbance over the run's sample ``times`` (``seed_offset``: replicate)."""
+    scaled = _waveform(settings, times, period, seed_offset) * np.asarray(settings.legs, float)
+    zeros = np.zeros((times.size, 3))
+    if settings.target == "platform":
+        return Disturbance(zeros, np.ascontiguousarray(scaled))
+    return Disturbance(np.ascontiguousarray(scaled), zeros)
+
+
+@dataclass(frozen=True)
+class ActuatorSettings:
+    """Between the torque command and the slider force (SPEC 13).
+
+    Parameters
+    ----------
+    time_constant : float
+        ``T_a`` of the first-order torque response (s); 0: ideal (the command at once).
+    delay_samples : int
+        Whole control periods between the command and the motor.
+    torque_constant_error : 3 floats
+        ``g_i``: motor i gives ``(1 + g_i) tau_cmd`` (each > -1).
+    torque_noise : float
+        Standard deviation of white noise added to each held command (N*m).
+    seed : int
+        Seed of the torque noise.
+    """
+
+    time_constant: float = 0.0
+    delay_samples: int = 0
+    torque_constant_error: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    torque_noise: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.time_constant) and self.time_constant >= 0):
+            raise ValueError(
+                f"actuator.time_constant = {self.time_constant!r} is not allowed: a number >= 0 (s)"
+            )
+        if int(self.delay_samples) != self.delay_samples or not 0 <= self.delay_samples <= 1000:
+            raise ValueError(
+                f"actuator.delay_samples = {self.delay_samples!r} is not allowed: an integer in "
+                "[0, 1000]"
+            )
+        errors = np.broadcast_to(np.asarray(self.torque_constant_error, float), (3,))
+        if not np.all(np.isfinite(errors)) or np.any(errors <= -1.0):
+            raise ValueError(
+                f"actuator.torque_constant_error = {errors.tolist()} is not allowed: three "
+                "finite values > -1 (the motor gives (1 + g) times the command)"
+            )
+        if not (math.isfinite(self.torque_noise) and self.torque_noise >= 0):
+            raise ValueError(
+                f"actuator.torque_noise = {self.torque_noise!r} is not allowed: a number >= 0 (N*m)"
+            )
+
+    @property
+    def ideal(self) -> bool:
+        return (
+            self.time_constant == 0.0
+            and self.delay_samples == 0
+            and not any(self.torque_constant_error)
+            and self.torque_noise == 0.0
+        )
+
+
+def actuator_model(
+    settings: ActuatorSettings, transmission_ratio: float, n: int, seed_offset: int = 0
+) -> ActuatorModel:
+    """The compiled actuators over ``n`` samples (``seed_offset``: replicate)."""
+    noise = np.zeros((n, 3))
+    if settings.torque_noise > 0:
+        rng = np.random.default_rng(settings.seed + seed_offset)
+        noise[:] = settings.torque_noise * rng.standard_normal((n, 3))
+    return ActuatorModel(
+        lag_rate=0.0 if settings.time_constant == 0 else 1.0 / settings.time_constant,
+        delay_samples=int(settings.delay_samples),
+        gain=1.0 + np.broadcast_to(np.asarray(settings.torque_constant_error, float), (3,)).copy(),
+        torque_noise=noise,
+        transmission_ratio=float(transmission_ratio),
+    )
+
+
+@dataclass(frozen=True)
+class PlantEffects:
+    """Every real-world effect of the true plant; the defaults are the ideal plant."""
+
+    friction: FrictionSettings = field(default_factory=FrictionSettings)
+    disturbance: DisturbanceSettings = field(default_factory=DisturbanceSettings)
+    actuator: ActuatorSettings = field(default_factory=ActuatorSettings)
+
+    def mujoco_problem(self) -> str | None:
+        """Why the MuJoCo plant cannot run these effects (None if it can)."""
+        if self.friction.law != "none":
+            return (
+                f"friction.law = {self.friction.law!r}: the MuJoCo plant has viscous friction "
+                "only (its dry friction is a constraint, not the smooth laws here)"
+            )
+        if self.actuator.time_constant > 0:
+            return (
+                f"actuator.time_constant = {self.actuator.time_constant!r}: the MuJoCo plant "
+                "steps once per period, so it cannot follow a torque lag within one"
+            )
+        return None
