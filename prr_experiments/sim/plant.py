@@ -6,7 +6,7 @@ deflection of each leg. Over one control period the motors follow a first-order 
 from the force they had at the period's start toward the held target
 (:func:`motor_force_into`, exact for a held command); the disturbance is held over the period.
 Both integrators (fixed-step RK4 here, DOP853 in :mod:`prr_experiments.sim.plants`) integrate
-the same right-hand side, :func:`plant_rates_into`.
+the same right-hand side, :func:`rates_at_into`.
 """
 
 from __future__ import annotations
@@ -16,11 +16,7 @@ import math
 import numpy as np
 
 from prr_experiments._jit import jit
-from prr_experiments.robot.dynamics import (
-    joint_rate_into,
-    net_platform_acceleration_into,
-    state_terms_into,
-)
+from prr_experiments.robot.dynamics import net_platform_acceleration_into, state_terms_into
 from prr_experiments.robot.kinematics import STATUS_GUIDE_SINGULAR, STATUS_OK
 from prr_experiments.sim.records import FrictionLaw
 
@@ -31,45 +27,36 @@ STRIBECK_SCALE = math.sqrt(2.0 * math.e)
 
 
 @jit(inline=True)
-def friction_into(friction, velocity, bristle, force_out, bristle_rate_out):
-    """Friction force on each slider (opposing ``velocity``, N) and the bristle rate.
-
-    Parameters
-    ----------
-    friction : FrictionModel
-    velocity : ndarray, shape (3,)
-        Slider velocities (m/s).
-    bristle : ndarray, shape (3,)
-        LuGre bristle deflections ``z`` (m); ignored by the other laws.
-    force_out, bristle_rate_out : ndarray, shape (3,)
-        Written: the friction force ``F_f`` (the slider feels ``-F_f``) and ``z_dot``.
-    """
+def leg_friction(friction, leg, v, z):
+    """Friction force on slider ``leg`` at velocity ``v`` (m/s) and bristle deflection ``z``
+    (m; LuGre only): ``(F_f, z_dot)``, the slider feeling ``-F_f`` (N)."""
     law = friction.law
+    viscous = friction.viscous[leg] * v
+    if law == FrictionLaw.VISCOUS:
+        return viscous, 0.0
+    coulomb = friction.coulomb[leg]
+    if law == FrictionLaw.COULOMB:
+        return coulomb * math.tanh(v / friction.coulomb_velocity[leg]) + viscous, 0.0
+    if law == FrictionLaw.STRIBECK:
+        breakaway = friction.stribeck_velocity[leg]
+        u = v / (breakaway * math.sqrt(2.0))
+        stribeck = STRIBECK_SCALE * (friction.static[leg] - coulomb) * math.exp(-u * u) * u
+        return stribeck + coulomb * math.tanh(v / (breakaway / 10.0)) + viscous, 0.0
+    ratio = v / friction.stribeck_velocity[leg]
+    steady = coulomb + (friction.static[leg] - coulomb) * math.exp(-ratio * ratio)
+    stiffness = friction.bristle_stiffness[leg]
+    rate = v - stiffness * abs(v) * z / steady
+    return stiffness * z + friction.bristle_damping[leg] * rate + viscous, rate
+
+
+@jit
+def friction_into(friction, velocity, bristle, force_out, bristle_rate_out):
+    """Friction force on each slider (N) and the bristle rate (m/s), each (3,), at slider
+    velocities ``velocity`` and bristle deflections ``bristle`` (:func:`leg_friction`)."""
     for leg in range(3):
-        v = velocity[leg]
-        viscous = friction.viscous[leg] * v
-        bristle_rate_out[leg] = 0.0
-        if law == FrictionLaw.VISCOUS:
-            force_out[leg] = viscous
-        elif law == FrictionLaw.COULOMB:
-            coulomb = friction.coulomb[leg]
-            force_out[leg] = coulomb * math.tanh(v / friction.coulomb_velocity[leg]) + viscous
-        elif law == FrictionLaw.STRIBECK:
-            coulomb = friction.coulomb[leg]
-            breakaway = friction.stribeck_velocity[leg]
-            u = v / (breakaway * math.sqrt(2.0))
-            stribeck = STRIBECK_SCALE * (friction.static[leg] - coulomb) * math.exp(-u * u) * u
-            force_out[leg] = stribeck + coulomb * math.tanh(v / (breakaway / 10.0)) + viscous
-        else:
-            coulomb = friction.coulomb[leg]
-            ratio = v / friction.stribeck_velocity[leg]
-            steady = coulomb + (friction.static[leg] - coulomb) * math.exp(-ratio * ratio)
-            stiffness = friction.bristle_stiffness[leg]
-            rate = v - stiffness * abs(v) * bristle[leg] / steady
-            bristle_rate_out[leg] = rate
-            force_out[leg] = (
-                stiffness * bristle[leg] + friction.bristle_damping[leg] * rate + viscous
-            )
+        force, rate = leg_friction(friction, leg, velocity[leg], bristle[leg])
+        force_out[leg] = force
+        bristle_rate_out[leg] = rate
 
 
 @jit(inline=True)
@@ -86,38 +73,33 @@ def motor_force_into(actuator, start, target, offset, out):
 
 
 @jit(inline=True)
-def plant_rates_into(plant, theta, state, motor_force, k, terms, scratch, out):
-    """``d/dt (X, X_dot, z)`` of the true plant with ``motor_force`` (3,) on the sliders and
-    the disturbance of period ``k``. Returns a kinematics status (``STATUS_OK`` on success)."""
-    pose = state[0:3]
+def rates_at_into(plant, theta, state, start, target, offset, k, terms, scratch, net, out):
+    """``d/dt (X, X_dot, z)`` of the true plant ``offset`` seconds into the period from sample
+    ``k``: the motors responding from ``start`` toward ``target`` (slider forces, N), friction,
+    and the disturbance of period ``k``. ``scratch`` (4, 3, 3) and ``net`` (3,) are work
+    arrays (this runs at every RK4 stage, so it makes no array of its own). Returns a
+    kinematics status (``STATUS_OK`` on success)."""
     pose_rate = state[3:6]
-    status, _, _ = state_terms_into(plant.geometry, pose, pose_rate, terms)
+    status, _, _ = state_terms_into(plant.geometry, state[0:3], pose_rate, terms)
     if status != STATUS_OK:
         return status
-    velocity = np.empty(3)
-    joint_rate_into(terms, pose_rate, velocity)
-    friction = np.empty(3)
-    friction_into(plant.friction, velocity, state[6:9], friction, out[6:9])
-    net = np.empty(3)
-    disturbance = plant.disturbance.slider_force[k]
+    jac = terms.jacobian
+    lag = plant.actuator.lag_rate
+    decay = math.exp(-lag * offset) if lag > 0.0 else 0.0
     for leg in range(3):
-        net[leg] = motor_force[leg] - friction[leg] + disturbance[leg]
-    wrench = plant.disturbance.platform_wrench[k]
-    if not net_platform_acceleration_into(terms, theta, pose_rate, net, wrench, out[3:6], scratch):
+        v = jac[leg, 0] * pose_rate[0] + jac[leg, 1] * pose_rate[1] + jac[leg, 2] * pose_rate[2]
+        friction, bristle_rate = leg_friction(plant.friction, leg, v, state[6 + leg])
+        out[6 + leg] = bristle_rate
+        motor = target[leg] if lag <= 0.0 else target[leg] + (start[leg] - target[leg]) * decay
+        net[leg] = motor - friction + plant.disturbance.slider_force[k, leg]
+    if not net_platform_acceleration_into(
+        terms, theta, pose_rate, net, plant.disturbance.platform_wrench[k], out[3:6], scratch
+    ):
         return STATUS_GUIDE_SINGULAR
     out[0] = pose_rate[0]
     out[1] = pose_rate[1]
     out[2] = pose_rate[2]
     return STATUS_OK
-
-
-@jit(inline=True)
-def rates_at_into(plant, theta, state, start, target, offset, k, terms, scratch, out):
-    """:func:`plant_rates_into` ``offset`` seconds into the period from sample ``k``, the
-    motors responding from ``start`` toward ``target``."""
-    force = np.empty(3)
-    motor_force_into(plant.actuator, start, target, offset, force)
-    return plant_rates_into(plant, theta, state, force, k, terms, scratch, out)
 
 
 @jit
@@ -129,6 +111,7 @@ def rk4_period_into(plant, theta, k, start, target, state, period, substeps, ter
     """
     h = period / substeps
     scratch = np.empty((4, 3, 3))
+    net = np.empty(3)
     k1 = np.empty(STATE_SIZE)
     k2 = np.empty(STATE_SIZE)
     k3 = np.empty(STATE_SIZE)
@@ -136,26 +119,28 @@ def rk4_period_into(plant, theta, k, start, target, state, period, substeps, ter
     stage = np.empty(STATE_SIZE)
     for step in range(substeps):
         t0 = step * h
-        status = rates_at_into(plant, theta, state, start, target, t0, k, terms, scratch, k1)
+        status = rates_at_into(plant, theta, state, start, target, t0, k, terms, scratch, net, k1)
         if status != STATUS_OK:
             return status
         for j in range(STATE_SIZE):
             stage[j] = state[j] + 0.5 * h * k1[j]
         status = rates_at_into(
-            plant, theta, stage, start, target, t0 + 0.5 * h, k, terms, scratch, k2
+            plant, theta, stage, start, target, t0 + 0.5 * h, k, terms, scratch, net, k2
         )
         if status != STATUS_OK:
             return status
         for j in range(STATE_SIZE):
             stage[j] = state[j] + 0.5 * h * k2[j]
         status = rates_at_into(
-            plant, theta, stage, start, target, t0 + 0.5 * h, k, terms, scratch, k3
+            plant, theta, stage, start, target, t0 + 0.5 * h, k, terms, scratch, net, k3
         )
         if status != STATUS_OK:
             return status
         for j in range(STATE_SIZE):
             stage[j] = state[j] + h * k3[j]
-        status = rates_at_into(plant, theta, stage, start, target, t0 + h, k, terms, scratch, k4)
+        status = rates_at_into(
+            plant, theta, stage, start, target, t0 + h, k, terms, scratch, net, k4
+        )
         if status != STATUS_OK:
             return status
         for j in range(STATE_SIZE):

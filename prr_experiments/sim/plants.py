@@ -90,6 +90,7 @@ class ScipyPlant(ModelPlant):
         super().__init__(model, initial_state, period, 1)
         self.rtol, self.atol = rtol, atol
         self._scratch = np.empty((4, 3, 3))
+        self._net = np.empty(3)
         self._derivative = np.empty(STATE_SIZE)
 
     def advance(self, k: int, start: np.ndarray, target: np.ndarray) -> bool:
@@ -108,6 +109,7 @@ class ScipyPlant(ModelPlant):
                 k,
                 self._terms,
                 self._scratch,
+                self._net,
                 self._derivative,
             )
             if code != STATUS_OK:
