@@ -8,6 +8,9 @@ defaults:
   - controller: as
   - estimator: composite
   - sim: default
+  - friction: none
+  - disturbance: none
+  - actuator: ideal
   - _self_
   - experiment: null
 

@@ -14,6 +14,7 @@ from omegaconf import DictConfig, OmegaConf
 from prr_experiments.config.build import (
     ConfigError,
     build_controller,
+    build_effects,
     build_payload,
     build_robot,
     build_sim,
@@ -68,6 +69,7 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     payload = build_payload(cfg.payload)
     trajectory = build_trajectory(cfg.trajectory)
     settings = build_sim(cfg.sim)
+    effects = build_effects(cfg)
     duration = settings.run_duration(trajectory)
     true_theta = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
     scaling = None
@@ -79,7 +81,7 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
         cfg, robot, settings.control_rate, scaling, true_theta, settings.torque_limit
     )
     try:
-        setup = prepare_run(robot, controller, trajectory, settings, payload)
+        setup = prepare_run(robot, controller, trajectory, settings, payload, effects)
     except RunSetupError as error:
         if error.key == "trajectory":
             raise ConfigError(_unusable_trajectory(cfg, error)) from error

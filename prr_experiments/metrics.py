@@ -37,6 +37,25 @@ def control_effort(time: np.ndarray, torque: np.ndarray) -> float:
     return float(np.sum(np.square(torque[:-1]) * widths[:, None]))
 
 
+def chattering(torque: np.ndarray) -> float:
+    """RMS of the sample-to-sample change of the torques (N*m), over every motor: what noise
+    and high gains cost the actuators."""
+    torque = np.asarray(torque, dtype=float)
+    if len(torque) < 2:
+        return 0.0
+    return float(rms(np.diff(torque, axis=0).ravel()))
+
+
+def friction_work(time: np.ndarray, friction_force: np.ndarray, velocity: np.ndarray) -> float:
+    """Work done against friction, ``sum_i integral F_f,i v_i dt`` (J), from the samples
+    (rectangle rule at the control rate)."""
+    if len(time) < 2:
+        return 0.0
+    widths = np.diff(time)
+    power = np.sum(np.asarray(friction_force) * np.asarray(velocity), axis=1)
+    return float(np.sum(power[:-1] * widths))
+
+
 def relative_error(estimate: np.ndarray, truth: np.ndarray) -> np.ndarray:
     """``(estimate - truth) / |truth|`` elementwise; NaN where the truth is 0 (undefined)."""
     estimate = np.asarray(estimate, dtype=float)
@@ -62,8 +81,14 @@ def objective_names() -> list[str]:
         "position_err_max_mm",
         "control_effort_N2m2s",
         "sync_err_rms_mm_s",
+        "sync_err_max_mm_s",
         "tracking_err_rms_mm",
+        "tracking_err_max_mm",
+        "torque_chatter_rms_Nm",
+        "friction_work_J",
     ]
+    for leg in (1, 2, 3):
+        names += [f"e{leg}_rms_mm", f"e{leg}_max_mm", f"eps{leg}_rms_mm_s", f"eps{leg}_max_mm_s"]
     names += [f"theta_{name}_final_rel_err" for name in PARAMETER_NAMES]
     return names
 
@@ -100,7 +125,20 @@ def run_metrics(result) -> dict[str, float | str | bool]:
     metrics["sync_err_rms_mm_s"] = float(
         rms(np.linalg.norm(result.synchronization_error, axis=1)) * 1e3
     )
-    metrics["tracking_err_rms_mm"] = float(rms(np.linalg.norm(result.tracking_error, axis=1)) * 1e3)
+    tracking = np.linalg.norm(result.tracking_error, axis=1) * 1e3
+    synchronization = np.linalg.norm(result.synchronization_error, axis=1) * 1e3
+    metrics["tracking_err_rms_mm"] = float(rms(tracking))
+    metrics["tracking_err_max_mm"] = float(np.max(tracking))
+    metrics["sync_err_max_mm_s"] = float(np.max(synchronization))
+    for leg in range(3):
+        error = result.tracking_error[:, leg] * 1e3
+        eps = result.synchronization_error[:, leg] * 1e3
+        metrics[f"e{leg + 1}_rms_mm"] = float(rms(error))
+        metrics[f"e{leg + 1}_max_mm"] = float(signed_max(error))
+        metrics[f"eps{leg + 1}_rms_mm_s"] = float(rms(eps))
+        metrics[f"eps{leg + 1}_max_mm_s"] = float(signed_max(eps))
+    metrics["torque_chatter_rms_Nm"] = chattering(result.torque)
+    metrics["friction_work_J"] = friction_work(result.time, result.friction_force, result.q_dot)
     if "constraint_residual_max_m" in result.metadata:
         metrics["constraint_residual_max_m"] = result.metadata["constraint_residual_max_m"]
     final_error = relative_error(result.theta_hat[-1], result.theta_true)

@@ -37,12 +37,22 @@ from prr_experiments.control import (
 from prr_experiments.control.controllers import ACCEL_ESTIMATES, ESTIMATOR_MODES, VARIANTS
 from prr_experiments.robot import PARAMETER_NAMES, PRRRobot, RobotGeometry, RobotParameters
 from prr_experiments.sim import PayloadSettings, SensorSettings, SimSettings
+from prr_experiments.sim.effects import (
+    ActuatorSettings,
+    DisturbanceSettings,
+    FrictionSettings,
+    PlantEffects,
+)
 from prr_experiments.sim.settings import INTEGRATORS, PLANTS, VELOCITY_SOURCES
 
 __all__ = [
     "ConfigError",
+    "build_actuator",
     "build_controller",
+    "build_disturbance",
+    "build_effects",
     "build_estimator",
+    "build_friction",
     "build_payload",
     "build_robot",
     "build_sim",
@@ -260,7 +270,15 @@ def build_sim(cfg: DictConfig) -> SimSettings:
         number("sim.sensor.velocity_noise", sensor.velocity_noise, 0.0, 10.0, unit="m/s"),
         integer("sim.sensor.encoder_counts", sensor.encoder_counts, 0, 10**9, "per revolution"),
         choice("sim.sensor.velocity", sensor.velocity, VELOCITY_SOURCES),
-        integer("sim.sensor.seed", sensor.seed, 0, 2**63 - 1),
+        integer("sim.sensor.seed", sensor.seed, 0, 2**62),
+        number(
+            "sim.sensor.velocity_filter_rate",
+            sensor.velocity_filter_rate,
+            0.0,
+            1e7,
+            low_open=True,
+            unit="rad/s",
+        ),
     )
     try:
         return SimSettings(
@@ -289,6 +307,137 @@ def build_sim(cfg: DictConfig) -> SimSettings:
         )
     except ValueError as error:
         raise _qualified("sim", error) from error
+
+
+# ---------------------------------------------------------------------------- plant effects
+def _per_leg(key: str, value, low: float = 0.0, strict: bool = False, unit: str = "") -> tuple:
+    values = vector(key, value, 3, f"numbers (one per leg{', ' + unit if unit else ''})")
+    if np.any(values <= low if strict else values < low):
+        relation = ">" if strict else ">="
+        raise ConfigError(
+            f"{key} = {shown(value)} is not allowed: three finite numbers {relation} {low:g}"
+            + (f" ({unit})" if unit else "")
+        )
+    return tuple(values.tolist())
+
+
+def build_friction(cfg: DictConfig) -> FrictionSettings:
+    """The friction of the ``friction`` group (its law is its schema)."""
+    kind = OmegaConf.get_type(cfg)
+    if issubclass(kind, schema.NoFrictionConfig):
+        return FrictionSettings()
+    coulomb = _per_leg("friction.coulomb", cfg.coulomb, unit="N")
+    values: dict = {"coulomb": coulomb}
+    try:
+        if issubclass(kind, schema.CoulombFrictionConfig):
+            values["law"] = "coulomb"
+            values["coulomb_velocity"] = _per_leg(
+                "friction.coulomb_velocity", cfg.coulomb_velocity, strict=True, unit="m/s"
+            )
+        else:
+            values["static"] = _per_leg("friction.static", cfg.static, unit="N")
+            values["stribeck_velocity"] = _per_leg(
+                "friction.stribeck_velocity", cfg.stribeck_velocity, strict=True, unit="m/s"
+            )
+        if issubclass(kind, schema.StribeckFrictionConfig):
+            values["law"] = "stribeck"
+        if issubclass(kind, schema.LuGreFrictionConfig):
+            values["law"] = "lugre"
+            values["bristle_stiffness"] = _per_leg(
+                "friction.sigma_0", cfg.sigma_0, strict=True, unit="N/m"
+            )
+            values["bristle_damping"] = _per_leg("friction.sigma_1", cfg.sigma_1, unit="N s/m")
+            values["viscous"] = _per_leg("friction.sigma_2", cfg.sigma_2, unit="N s/m")
+        elif cfg.viscous is not None:
+            values["viscous"] = _per_leg("friction.viscous", cfg.viscous, unit="N s/m")
+        if "law" not in values:
+            raise ConfigError(
+                f"friction {cfg.name!r} has the schema {kind.__name__}, which is not a friction "
+                f"law; allowed: {list(schema.OPTION_SCHEMAS['friction'])}"
+            )
+        return FrictionSettings(**values)
+    except ConfigError:
+        raise
+    except ValueError as error:
+        raise _qualified("friction", error) from error
+
+
+def build_disturbance(cfg: DictConfig) -> DisturbanceSettings:
+    """The disturbance of the ``disturbance`` group (its kind is its schema)."""
+    kind = OmegaConf.get_type(cfg)
+    if issubclass(kind, schema.NoDisturbanceConfig):
+        return DisturbanceSettings()
+    names = {
+        schema.StepDisturbanceConfig: "step",
+        schema.ImpulseDisturbanceConfig: "impulse",
+        schema.PeriodicDisturbanceConfig: "periodic",
+        schema.WhiteNoiseDisturbanceConfig: "white_noise",
+    }
+    name = next((value for base, value in names.items() if issubclass(kind, base)), None)
+    if name is None:
+        raise ConfigError(
+            f"disturbance {cfg.name!r} has the schema {kind.__name__}, which is not a "
+            f"disturbance; allowed: {list(schema.OPTION_SCHEMAS['disturbance'])}"
+        )
+    values = {
+        "kind": name,
+        "target": choice("disturbance.target", cfg.target, ("sliders", "platform")),
+        "legs": tuple(vector("disturbance.legs", cfg.legs, 3, "scales (one per leg)").tolist()),
+        "magnitude": number("disturbance.magnitude", cfg.magnitude, -1e6, 1e6, unit="N"),
+        "start_time": number("disturbance.start_time", cfg.start_time, 0.0, 1e4, unit="s"),
+    }
+    if "duration" in cfg and cfg.duration is not None:
+        values["duration"] = number(
+            "disturbance.duration", cfg.duration, 0.0, 1e4, low_open=True, unit="s"
+        )
+    if name == "periodic":
+        values["frequency"] = number(
+            "disturbance.frequency", cfg.frequency, 0.0, 1e5, low_open=True, unit="Hz"
+        )
+        values["phase"] = number("disturbance.phase", cfg.phase, -1e3, 1e3, unit="rad")
+    if name == "white_noise":
+        values["bandwidth"] = number(
+            "disturbance.bandwidth", cfg.bandwidth, 0.0, 1e6, low_open=True, unit="Hz"
+        )
+        values["seed"] = integer("disturbance.seed", cfg.seed, 0, 2**62)
+    try:
+        return DisturbanceSettings(**values)
+    except ValueError as error:
+        raise _qualified("disturbance", error) from error
+
+
+def build_actuator(cfg: DictConfig) -> ActuatorSettings:
+    """The actuators of the ``actuator`` group."""
+    errors = vector("actuator.torque_constant_error", cfg.torque_constant_error, 3, "numbers > -1")
+    if np.any(errors <= -1.0):
+        raise ConfigError(
+            f"actuator.torque_constant_error = {shown(cfg.torque_constant_error)} is not "
+            "allowed: three numbers > -1 (motor i gives (1 + g_i) times the command)"
+        )
+    time_constant = 0.0
+    if issubclass(OmegaConf.get_type(cfg), schema.LagActuatorConfig):
+        time_constant = number(
+            "actuator.time_constant", cfg.time_constant, 0.0, 10.0, low_open=True, unit="s"
+        )
+    try:
+        return ActuatorSettings(
+            time_constant=time_constant,
+            delay_samples=integer("actuator.delay_samples", cfg.delay_samples, 0, 1000),
+            torque_constant_error=tuple(errors.tolist()),
+            torque_noise=number("actuator.torque_noise", cfg.torque_noise, 0.0, 1e3, unit="N*m"),
+            seed=integer("actuator.seed", cfg.seed, 0, 2**62),
+        )
+    except ValueError as error:
+        raise _qualified("actuator", error) from error
+
+
+def build_effects(cfg: DictConfig) -> PlantEffects:
+    """The true plant's real-world effects (``friction``, ``disturbance``, ``actuator``)."""
+    return PlantEffects(
+        friction=build_friction(cfg.friction),
+        disturbance=build_disturbance(cfg.disturbance),
+        actuator=build_actuator(cfg.actuator),
+    )
 
 
 # ---------------------------------------------------------------------------- controller
@@ -407,6 +556,10 @@ CONDITIONAL_KEYS = {
     "sim.sensor.velocity_noise": (
         lambda c: c.sim.sensor.velocity == "exact",
         "sim.sensor.velocity = 'exact'",
+    ),
+    "sim.sensor.velocity_filter_rate": (
+        lambda c: c.sim.sensor.velocity == "filtered_difference",
+        "sim.sensor.velocity = 'filtered_difference'",
     ),
     "controller.accel_estimate": (
         lambda c: c.controller.get("variant") == "printed",

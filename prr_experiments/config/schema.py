@@ -30,6 +30,7 @@ from prr_experiments import trajectories as tr
 from prr_experiments.control import EstimatorSettings, as_controller, pd_controller
 from prr_experiments.robot import RobotGeometry, RobotParameters
 from prr_experiments.robot.model import PRRRobot
+from prr_experiments.sim.effects import ActuatorSettings, DisturbanceSettings, FrictionSettings
 from prr_experiments.sim.settings import PayloadSettings, SensorSettings, SimSettings
 
 
@@ -68,6 +69,9 @@ _SENSOR = defaults_of(SensorSettings)
 _POINT_TO_POINT = defaults_of(tr.PointToPoint)
 _CIRCLE = defaults_of(tr.Circle)
 _MULTISINE = defaults_of(tr.MultiSine)
+_FRICTION = defaults_of(FrictionSettings)
+_DISTURBANCE = defaults_of(DisturbanceSettings)
+_ACTUATOR = defaults_of(ActuatorSettings)
 
 
 @dataclass
@@ -226,13 +230,130 @@ class EstimatorConfig:
     initial_gain: list[float] | None = None  # explicit diag P(0), six values
 
 
+# ---------------------------------------------------------------------------- plant effects
+@dataclass
+class FrictionConfig:
+    """Base of every friction option (SPEC 13): friction at each slider of the true plant."""
+
+    name: str = MISSING
+
+
+@dataclass
+class NoFrictionConfig(FrictionConfig):
+    """The robot's own viscous friction (``robot.viscous_friction``, paper Table 1)."""
+
+    name: str = "none"
+
+
+@dataclass
+class CoulombFrictionConfig(FrictionConfig):
+    """Smooth Coulomb plus viscous: ``F_c tanh(v / v_c) + f_v v`` (per leg)."""
+
+    name: str = "coulomb"
+    coulomb: list[float] = _list(_FRICTION["coulomb"])  # F_c (N)
+    coulomb_velocity: list[float] = _list(_FRICTION["coulomb_velocity"])  # v_c (m/s)
+    viscous: list[float] | None = None  # f_v (N s/m); null: robot.viscous_friction
+
+
+@dataclass
+class StribeckFrictionConfig(FrictionConfig):
+    """Simscape's translational friction (Stribeck, Coulomb, viscous; per leg)."""
+
+    name: str = "stribeck"
+    coulomb: list[float] = _list(_FRICTION["coulomb"])  # F_c (N)
+    static: list[float] = _list(_FRICTION["static"])  # F_s (N), the breakaway force
+    stribeck_velocity: list[float] = _list(_FRICTION["stribeck_velocity"])  # v_brk (m/s)
+    viscous: list[float] | None = None  # f_v (N s/m); null: robot.viscous_friction
+
+
+@dataclass
+class LuGreFrictionConfig(FrictionConfig):
+    """LuGre (Canudas de Wit et al. 1995), one bristle state per leg."""
+
+    name: str = "lugre"
+    coulomb: list[float] = _list(_FRICTION["coulomb"])  # F_c (N)
+    static: list[float] = _list(_FRICTION["static"])  # F_s (N)
+    stribeck_velocity: list[float] = _list(_FRICTION["stribeck_velocity"])  # v_s (m/s)
+    sigma_0: list[float] = _list(_FRICTION["bristle_stiffness"])  # N/m
+    sigma_1: list[float] = _list(_FRICTION["bristle_damping"])  # N s/m
+    sigma_2: list[float] = _list([0.4, 0.4, 0.4])  # N s/m, viscous (canonical value)
+
+
+@dataclass
+class DisturbanceConfig:
+    """Base of every disturbance option: an external force, held over each control period."""
+
+    name: str = MISSING
+
+
+@dataclass
+class NoDisturbanceConfig(DisturbanceConfig):
+    name: str = "none"
+
+
+@dataclass
+class ForceDisturbanceConfig(DisturbanceConfig):
+    """What every disturbance has: where, on which legs (or wrench axes), how big, when."""
+
+    target: str = _DISTURBANCE["target"]  # sliders (N along each guide) | platform (wrench)
+    legs: list[float] = _list([1.0, 0.0, 0.0])  # scale per leg (platform: F_x, F_y, M_z)
+    magnitude: float = 20.0  # N (N*m for M_z); white noise: the standard deviation
+    start_time: float = 0.01  # s
+
+
+@dataclass
+class StepDisturbanceConfig(ForceDisturbanceConfig):
+    name: str = "step"
+    duration: float | None = None  # s; null: to the end of the run
+
+
+@dataclass
+class ImpulseDisturbanceConfig(ForceDisturbanceConfig):
+    name: str = "impulse"
+    duration: float = 0.001  # s
+
+
+@dataclass
+class PeriodicDisturbanceConfig(ForceDisturbanceConfig):
+    name: str = "periodic"
+    frequency: float = _DISTURBANCE["frequency"]  # Hz
+    phase: float = _DISTURBANCE["phase"]  # rad
+
+
+@dataclass
+class WhiteNoiseDisturbanceConfig(ForceDisturbanceConfig):
+    name: str = "white_noise"
+    bandwidth: float = _DISTURBANCE["bandwidth"]  # Hz, first-order low-pass corner
+    seed: int = _DISTURBANCE["seed"]
+
+
+@dataclass
+class ActuatorConfig:
+    """The motors between the torque command and the slider force (SPEC 13)."""
+
+    name: str = "ideal"
+    delay_samples: int = _ACTUATOR["delay_samples"]  # whole control periods
+    torque_constant_error: list[float] = _list(_ACTUATOR["torque_constant_error"])  # g_i
+    torque_noise: float = _ACTUATOR["torque_noise"]  # N*m, standard deviation
+    seed: int = _ACTUATOR["seed"]  # of the torque noise
+
+
+@dataclass
+class LagActuatorConfig(ActuatorConfig):
+    """First-order torque response ``tau_dot = (tau_cmd - tau) / T_a``."""
+
+    name: str = "lag"
+    time_constant: float = 0.0005  # T_a (s)
+
+
 @dataclass
 class SensorConfig:
     position_noise: float = _SENSOR["position_noise"]  # m
     velocity_noise: float = _SENSOR["velocity_noise"]  # m/s
     encoder_counts: int = _SENSOR["encoder_counts"]  # per motor revolution; 0: none
-    velocity: str = _SENSOR["velocity"]  # exact | difference
+    velocity: str = _SENSOR["velocity"]  # exact | difference | filtered_difference
     seed: int = _SENSOR["seed"]
+    velocity_filter_rate: float = _SENSOR["velocity_filter_rate"]  # rad/s, filtered_difference
 
 
 @dataclass
@@ -279,6 +400,9 @@ class ExperimentConfig:
     controller: ControllerConfig = MISSING
     estimator: EstimatorConfig = MISSING
     sim: SimConfig = MISSING
+    friction: FrictionConfig = MISSING
+    disturbance: DisturbanceConfig = MISSING
+    actuator: ActuatorConfig = MISSING
     output: OutputConfig = field(default_factory=OutputConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
     experiment_name: str = "paper"
@@ -301,6 +425,20 @@ OPTION_SCHEMAS: dict[str, dict[str, type]] = {
     "controller": {"as": ASConfig, "adaptive": AdaptiveConfig, "pd": PDConfig},
     "estimator": {"estimator": EstimatorConfig},
     "sim": {"sim": SimConfig},
+    "friction": {
+        "none": NoFrictionConfig,
+        "coulomb": CoulombFrictionConfig,
+        "stribeck": StribeckFrictionConfig,
+        "lugre": LuGreFrictionConfig,
+    },
+    "disturbance": {
+        "none": NoDisturbanceConfig,
+        "step": StepDisturbanceConfig,
+        "impulse": ImpulseDisturbanceConfig,
+        "periodic": PeriodicDisturbanceConfig,
+        "white_noise": WhiteNoiseDisturbanceConfig,
+    },
+    "actuator": {"ideal": ActuatorConfig, "lag": LagActuatorConfig},
 }
 
 #: Top-level nodes that are not config groups but have a schema of their own.

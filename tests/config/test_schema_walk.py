@@ -39,6 +39,9 @@ OPTIONS = {
     "controller": ["as", "adaptive", "pd"],
     "estimator": ["composite"],
     "sim": ["default"],
+    "friction": ["coulomb", "stribeck", "lugre"],
+    "disturbance": ["step", "impulse", "periodic", "white_noise"],
+    "actuator": ["ideal", "lag"],
 }
 SHORT = "sim.duration=0.002"  # keeps each accepted run to 21 samples
 
