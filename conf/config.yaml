@@ -11,6 +11,7 @@ defaults:
   - friction: none
   - disturbance: none
   - actuator: ideal
+  - mismatch: none
   - _self_
   - experiment: null
 

@@ -7,7 +7,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -15,6 +15,7 @@ from prr_experiments.config.build import (
     ConfigError,
     build_controller,
     build_effects,
+    build_mismatch,
     build_payload,
     build_robot,
     build_sim,
@@ -24,7 +25,8 @@ from prr_experiments.config.build import (
 from prr_experiments.config.checks import plain, shown
 from prr_experiments.config.schema import defaults_of
 from prr_experiments.control import Controller
-from prr_experiments.metrics import run_metrics
+from prr_experiments.control.model_error import controller_model
+from prr_experiments.metrics import replicate_summary, run_metrics
 from prr_experiments.robot import PRRRobot
 from prr_experiments.sim import (
     PayloadSettings,
@@ -33,6 +35,7 @@ from prr_experiments.sim import (
     SimSettings,
     SimulationResult,
     execute,
+    execute_replicates,
     prepare_run,
 )
 from prr_experiments.sim.setup import reference_samples, sample_times
@@ -55,11 +58,15 @@ class BuiltExperiment:
 
 @dataclass
 class ExperimentOutcome:
-    """A run's result object, its metrics and what it was built from."""
+    """A run's result (replicate 0), its metrics (over the replicates, when there are several)
+    and what it was built from; ``replicates`` and ``replicate_metrics`` hold every replicate
+    (empty for a single run)."""
 
     result: SimulationResult
     metrics: dict
     built: BuiltExperiment
+    replicates: list[SimulationResult] = field(default_factory=list)
+    replicate_metrics: list[dict] = field(default_factory=list)
 
 
 def build_experiment(cfg: DictConfig) -> BuiltExperiment:
@@ -77,11 +84,31 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     if "K_p" not in cfg.controller and adapts:
         scaling_times = sample_times(duration, min(SCALING_RATE, settings.control_rate))
         scaling = reference_samples(trajectory, scaling_times)
-    controller = build_controller(
-        cfg, robot, settings.control_rate, scaling, true_theta, settings.torque_limit
-    )
+    error = build_mismatch(cfg.mismatch)
+    # A random model error is drawn per replicate: each replicate has its own controller.
+    controllers = []
+    for replicate in range(settings.replicates if error.random else 1):
+        try:
+            model, theta_nominal = controller_model(robot, error, replicate)
+        except ValueError as problem:
+            raise ConfigError(
+                f"mismatch {cfg.mismatch.name!r} is not allowed: the controller's model is not "
+                f"a robot ({problem})"
+            ) from problem
+        controllers.append(
+            build_controller(
+                cfg,
+                model,
+                settings.control_rate,
+                scaling,
+                true_theta,
+                settings.torque_limit,
+                theta_nominal,
+            )
+        )
+    controller = controllers[0]
     try:
-        setup = prepare_run(robot, controller, trajectory, settings, payload, effects)
+        setup = prepare_run(robot, controllers, trajectory, settings, payload, effects)
     except RunSetupError as error:
         if error.key == "trajectory":
             raise ConfigError(_unusable_trajectory(cfg, error)) from error
@@ -117,8 +144,18 @@ def _unusable_trajectory(cfg: DictConfig, error: Exception) -> str:
 def run_experiment(cfg: DictConfig) -> ExperimentOutcome:
     """Build, simulate and measure one experiment. Simulation failures are a run status."""
     built = build_experiment(cfg)
-    result = execute(built.setup)
-    return ExperimentOutcome(result, run_metrics(result), built)
+    if built.settings.replicates == 1:
+        result = execute(built.setup)
+        return ExperimentOutcome(result, run_metrics(result), built)
+    results = execute_replicates(built.setup)
+    per_replicate = []
+    for replicate, result in zip(built.setup.replicates, results, strict=True):
+        row = {"replicate": replicate.index, **replicate.seeds, **run_metrics(result)}
+        if cfg.mismatch.get("random"):
+            row["mismatch_seed"] = int(cfg.mismatch.seed) + replicate.index
+        per_replicate.append(row)
+    metrics = replicate_summary(per_replicate)
+    return ExperimentOutcome(results[0], metrics, built, results, per_replicate)
 
 
 def load_config(

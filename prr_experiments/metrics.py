@@ -7,6 +7,8 @@ magnitude.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from prr_experiments.robot import PARAMETER_NAMES
@@ -145,3 +147,69 @@ def run_metrics(result) -> dict[str, float | str | bool]:
     for name, value in zip(PARAMETER_NAMES, final_error, strict=True):
         metrics[f"theta_{name}_final_rel_err"] = float(value)
     return metrics
+
+
+#: Per-replicate bookkeeping, not metrics to summarize.
+REPLICATE_KEYS = ("replicate", "sensor_seed", "disturbance_seed", "actuator_seed", "mismatch_seed")
+
+
+def mean_interval(values: np.ndarray, confidence: float = 0.95) -> tuple[float, float]:
+    """Bootstrap interval (BCa, scipy.stats.bootstrap, fixed seed) of the mean of ``values``;
+    ``(v, v)`` when every value is ``v``, NaNs when fewer than two values are finite."""
+    from scipy.stats import bootstrap
+
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    if values.size < 2:
+        return math.nan, math.nan
+    if np.ptp(values) == 0.0:
+        return float(values[0]), float(values[0])
+    result = bootstrap(
+        (values,), np.mean, confidence_level=confidence, n_resamples=2000, random_state=0
+    )
+    low, high = result.confidence_interval
+    return float(low), float(high)
+
+
+def replicate_summary(rows: list[dict]) -> dict:
+    """The metrics of a replicated run from its replicates' metrics (``rows``).
+
+    Each numeric metric is the median over the completed replicates, with ``<metric>_mean``,
+    ``<metric>_ci_low`` and ``<metric>_ci_high`` (95 % bootstrap interval of the mean) beside
+    it; ``replicates`` is their number and ``replicates_completed`` how many completed. The
+    status is ``completed`` if every replicate completed, else the first failure's, with a
+    reason that says how many failed.
+    """
+    completed = [row for row in rows if row["status"] == "completed"]
+    first = rows[0]
+    summary: dict = {
+        key: first[key]
+        for key in first
+        if not isinstance(first[key], int | float) or isinstance(first[key], bool)
+    }
+    summary.pop("status", None)
+    summary.pop("reason", None)
+    failed = [row for row in rows if row["status"] != "completed"]
+    summary["status"] = "completed" if not failed else failed[0]["status"]
+    summary["reason"] = (
+        ""
+        if not failed
+        else f"{len(failed)} of {len(rows)} replicates failed; the first: {failed[0]['reason']}"
+    )
+    summary["replicates"] = len(rows)
+    summary["replicates_completed"] = len(completed)
+    numeric = [
+        key
+        for key, value in first.items()
+        if isinstance(value, int | float)
+        and not isinstance(value, bool)
+        and key not in REPLICATE_KEYS
+    ]
+    for key in numeric:
+        values = np.array([row.get(key, math.nan) for row in completed], dtype=float)
+        if values.size == 0:
+            continue
+        summary[key] = float(np.median(values))
+        summary[f"{key}_mean"] = float(np.mean(values))
+        summary[f"{key}_ci_low"], summary[f"{key}_ci_high"] = mean_interval(values)
+    return summary

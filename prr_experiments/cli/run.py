@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 import hydra
+import pandas as pd
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
@@ -49,10 +50,24 @@ def summary_table(metrics: dict) -> str:
 def write_run_outputs(
     run_dir: Path, outcome: ExperimentOutcome, cfg: DictConfig, multirun: bool = False
 ) -> None:
-    """Time series, figures, then ``metrics.json`` last: its presence marks a finished run."""
+    """Time series, figures, then ``metrics.json`` last: its presence marks a finished run.
+
+    A replicated run also writes ``replicates.parquet`` (one row per replicate: its seeds and
+    every metric); its time series is replicate 0's, or every replicate's with a
+    ``replicate`` column when ``output.all_replicates`` is set.
+    """
     result = outcome.result
+    if outcome.replicate_metrics:
+        write_parquet(run_dir / "replicates.parquet", pd.DataFrame(outcome.replicate_metrics))
     if cfg.output.timeseries:
-        write_parquet(run_dir / "timeseries.parquet", result.to_dataframe())
+        if outcome.replicates and cfg.output.all_replicates:
+            frame = pd.concat(
+                [r.to_dataframe().assign(replicate=i) for i, r in enumerate(outcome.replicates)],
+                ignore_index=True,
+            )
+        else:
+            frame = result.to_dataframe()
+        write_parquet(run_dir / "timeseries.parquet", frame)
     figures = cfg.output.figures if cfg.output.figures is not None else not multirun
     if figures and result.time.size > 1:
         import matplotlib.pyplot as plt

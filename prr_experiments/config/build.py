@@ -35,6 +35,7 @@ from prr_experiments.control import (
     pd_controller,
 )
 from prr_experiments.control.controllers import ACCEL_ESTIMATES, ESTIMATOR_MODES, VARIANTS
+from prr_experiments.control.model_error import ModelError
 from prr_experiments.robot import PARAMETER_NAMES, PRRRobot, RobotGeometry, RobotParameters
 from prr_experiments.sim import PayloadSettings, SensorSettings, SimSettings
 from prr_experiments.sim.effects import (
@@ -53,6 +54,7 @@ __all__ = [
     "build_effects",
     "build_estimator",
     "build_friction",
+    "build_mismatch",
     "build_payload",
     "build_robot",
     "build_sim",
@@ -304,6 +306,7 @@ def build_sim(cfg: DictConfig) -> SimSettings:
                 vector("sim.initial_offset", cfg.initial_offset, 3, "numbers (m, m, rad)").tolist()
             ),
             sensor=sensor_settings,
+            replicates=integer("sim.replicates", cfg.replicates, 1, 10_000),
         )
     except ValueError as error:
         raise _qualified("sim", error) from error
@@ -440,6 +443,67 @@ def build_effects(cfg: DictConfig) -> PlantEffects:
     )
 
 
+def build_mismatch(cfg: DictConfig) -> ModelError:
+    """The controller's model error (the ``mismatch`` group; its kind is its schema)."""
+    kind = OmegaConf.get_type(cfg)
+    if issubclass(kind, schema.NoMismatchConfig):
+        return ModelError()
+    try:
+        if issubclass(kind, schema.ParameterMismatchConfig):
+            factors = tuple(
+                number(f"mismatch.{name}", cfg[name], 0.0, 100.0, low_open=True)
+                for name in PARAMETER_NAMES
+            )
+            return ModelError(
+                kind="parameters",
+                factors=factors,
+                random=bool(cfg.random),
+                spread=number("mismatch.spread", cfg.spread, 0.0, 1.0, high_open=True),
+                seed=integer("mismatch.seed", cfg.seed, 0, 2**62),
+            )
+        if issubclass(kind, schema.CalibrationMismatchConfig):
+            return ModelError(
+                kind="calibration",
+                guide_angle_offsets=tuple(
+                    vector(
+                        "mismatch.guide_angle_offsets", cfg.guide_angle_offsets, 3, "angles (rad)"
+                    ).tolist()
+                ),
+                link_length_error=number(
+                    "mismatch.link_length_error", cfg.link_length_error, -1.0, 1.0, unit="m"
+                ),
+                platform_joint_errors=tuple(
+                    map(
+                        tuple,
+                        matrix(
+                            "mismatch.platform_joint_errors",
+                            cfg.platform_joint_errors,
+                            3,
+                            2,
+                            "numbers (m)",
+                        ).tolist(),
+                    )
+                ),
+                random=bool(cfg.random),
+                angle_spread=number(
+                    "mismatch.angle_spread", cfg.angle_spread, 0.0, 1.0, unit="rad"
+                ),
+                length_spread=number(
+                    "mismatch.length_spread", cfg.length_spread, 0.0, 0.1, unit="m"
+                ),
+                joint_spread=number("mismatch.joint_spread", cfg.joint_spread, 0.0, 0.1, unit="m"),
+                seed=integer("mismatch.seed", cfg.seed, 0, 2**62),
+            )
+    except ConfigError:
+        raise
+    except ValueError as error:
+        raise _qualified("mismatch", error) from error
+    raise ConfigError(
+        f"mismatch {cfg.name!r} has the schema {kind.__name__}, which is not a model error; "
+        f"allowed: {list(schema.OPTION_SCHEMAS['mismatch'])}"
+    )
+
+
 # ---------------------------------------------------------------------------- controller
 def build_estimator(cfg: DictConfig) -> EstimatorSettings:
     mode = choice("estimator.mode", cfg.mode, list(ESTIMATOR_MODES))
@@ -483,9 +547,11 @@ def build_controller(
     references: np.ndarray | None,
     true_theta: np.ndarray,
     torque_limit: float | None,
+    theta_nominal: np.ndarray | None = None,
 ) -> Controller:
-    """The controller of the ``controller`` (and ``estimator``) group, on the nominal ``model``;
-    its kind is its schema (:class:`~prr_experiments.config.schema.ASConfig`, ...)."""
+    """The controller of the ``controller`` (and ``estimator``) group, on its ``model`` of the
+    robot with its ``theta_nominal`` (default ``model.theta``); its kind is its schema
+    (:class:`~prr_experiments.config.schema.ASConfig`, ...)."""
     controller = cfg.controller
     kind = OmegaConf.get_type(controller)
     if issubclass(kind, schema.PDConfig):
@@ -496,6 +562,7 @@ def build_controller(
             K_d=_gain("K_d", controller.K_d, "N s/m"),
             feedforward=controller.feedforward,
             torque_limit=torque_limit,
+            theta_nominal=theta_nominal,
         )
     if not issubclass(kind, schema.ASConfig | schema.AdaptiveConfig):
         raise ConfigError(
@@ -513,6 +580,7 @@ def build_controller(
         references=references,
         true_theta=true_theta if estimator.is_oracle else None,
         torque_limit=torque_limit,
+        theta_nominal=theta_nominal,
     )
     if issubclass(kind, schema.AdaptiveConfig):
         return adaptive_controller(model, **common)
@@ -561,6 +629,10 @@ CONDITIONAL_KEYS = {
         lambda c: c.sim.sensor.velocity == "filtered_difference",
         "sim.sensor.velocity = 'filtered_difference'",
     ),
+    **{
+        f"mismatch.{key}": (lambda c: bool(c.mismatch.get("random")), "mismatch.random = true")
+        for key in ("spread", "angle_spread", "length_spread", "joint_spread", "seed")
+    },
     "controller.accel_estimate": (
         lambda c: c.controller.get("variant") == "printed",
         "controller.variant = 'printed'",

@@ -28,6 +28,7 @@ from omegaconf import MISSING, OmegaConf
 
 from prr_experiments import trajectories as tr
 from prr_experiments.control import EstimatorSettings, as_controller, pd_controller
+from prr_experiments.control.model_error import ModelError
 from prr_experiments.robot import RobotGeometry, RobotParameters
 from prr_experiments.robot.model import PRRRobot
 from prr_experiments.sim.effects import ActuatorSettings, DisturbanceSettings, FrictionSettings
@@ -72,6 +73,7 @@ _MULTISINE = defaults_of(tr.MultiSine)
 _FRICTION = defaults_of(FrictionSettings)
 _DISTURBANCE = defaults_of(DisturbanceSettings)
 _ACTUATOR = defaults_of(ActuatorSettings)
+_MISMATCH = defaults_of(ModelError)
 
 
 @dataclass
@@ -347,6 +349,49 @@ class LagActuatorConfig(ActuatorConfig):
 
 
 @dataclass
+class MismatchConfig:
+    """Base of every model-error option: the controller's model differs from the plant."""
+
+    name: str = MISSING
+
+
+@dataclass
+class NoMismatchConfig(MismatchConfig):
+    name: str = "none"
+
+
+@dataclass
+class ParameterMismatchConfig(MismatchConfig):
+    """The controller's nominal parameters: the plant's times these factors."""
+
+    name: str = "parameters"
+    platform_mass: float = 1.0
+    platform_inertia: float = 1.0
+    link_mass: float = 1.0
+    link_inertia: float = 1.0
+    slider_effective_mass: float = 1.0
+    viscous_friction: float = 1.0
+    random: bool = False  # draw each factor per replicate: times 1 + U(-spread, spread)
+    spread: float = _MISMATCH["spread"]
+    seed: int = _MISMATCH["seed"]
+
+
+@dataclass
+class CalibrationMismatchConfig(MismatchConfig):
+    """The controller's geometry off by calibration errors."""
+
+    name: str = "calibration"
+    guide_angle_offsets: list[float] = _list(_MISMATCH["guide_angle_offsets"])  # rad per guide
+    link_length_error: float = _MISMATCH["link_length_error"]  # m, added to L
+    platform_joint_errors: list[Any] = _list(_MISMATCH["platform_joint_errors"])  # m, 3 x 2
+    random: bool = False  # add uniform errors within the spreads, per replicate
+    angle_spread: float = _MISMATCH["angle_spread"]  # rad
+    length_spread: float = _MISMATCH["length_spread"]  # m
+    joint_spread: float = _MISMATCH["joint_spread"]  # m
+    seed: int = _MISMATCH["seed"]
+
+
+@dataclass
 class SensorConfig:
     position_noise: float = _SENSOR["position_noise"]  # m
     velocity_noise: float = _SENSOR["velocity_noise"]  # m/s
@@ -370,6 +415,7 @@ class SimConfig:
     divergence_speed: float = _SIM["divergence_speed"]  # m/s
     plant: str = _SIM["plant"]  # model (ours) | mujoco (optional extra)
     initial_offset: list[float] = _list(_SIM["initial_offset"])  # m, m, rad
+    replicates: int = _SIM["replicates"]  # runs with seeds s .. s+N-1 of every random effect
     rtol: float = _SIM["rtol"]  # integrator scipy only
     atol: float = _SIM["atol"]  # integrator scipy only
     sensor: SensorConfig = field(default_factory=SensorConfig)
@@ -379,6 +425,7 @@ class SimConfig:
 class OutputConfig:
     figures: bool | None = None  # per-run PNG figures; null: on for single runs, off in sweeps
     timeseries: bool = True  # timeseries.parquet
+    all_replicates: bool = False  # timeseries of every replicate (a replicate column), not only 0
 
 
 @dataclass
@@ -403,6 +450,7 @@ class ExperimentConfig:
     friction: FrictionConfig = MISSING
     disturbance: DisturbanceConfig = MISSING
     actuator: ActuatorConfig = MISSING
+    mismatch: MismatchConfig = MISSING
     output: OutputConfig = field(default_factory=OutputConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
     experiment_name: str = "paper"
@@ -439,6 +487,11 @@ OPTION_SCHEMAS: dict[str, dict[str, type]] = {
         "white_noise": WhiteNoiseDisturbanceConfig,
     },
     "actuator": {"ideal": ActuatorConfig, "lag": LagActuatorConfig},
+    "mismatch": {
+        "none": NoMismatchConfig,
+        "parameters": ParameterMismatchConfig,
+        "calibration": CalibrationMismatchConfig,
+    },
 }
 
 #: Top-level nodes that are not config groups but have a schema of their own.

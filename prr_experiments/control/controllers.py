@@ -281,6 +281,18 @@ def _control_period(control_rate: float) -> float:
     return 1.0 / control_rate
 
 
+def _nominal(model: PRRRobot, theta_nominal) -> np.ndarray:
+    if theta_nominal is None:
+        return model.theta
+    theta = np.array(theta_nominal, dtype=float).reshape(N_PARAMETERS)
+    if not np.all(np.isfinite(theta)) or np.any(theta[:5] <= 0) or theta[5] < 0:
+        raise ValueError(
+            f"theta_nominal = {theta.tolist()} is not allowed: finite, the inertial entries > 0 "
+            "and the friction >= 0"
+        )
+    return theta
+
+
 def _unused_pd() -> PDGains:
     return PDGains(np.zeros(3), np.zeros(3), False)
 
@@ -303,8 +315,12 @@ def pd_controller(
     K_d=2.0e3,
     feedforward: bool = True,
     torque_limit=None,
+    theta_nominal: np.ndarray | None = None,
 ) -> Controller:
     """Joint-space PD, ``F_a = -K_p e - K_d e_dot`` (+ nominal inverse dynamics of the reference).
+
+    ``theta_nominal`` (6,): the parameters of the feedforward (default ``model.theta``; a model
+    error gives others).
 
     Default gains (``K_p = 2e5 N/m``, ``K_d = 2e3 N s/m``) give each 22.1 kg (reflected) slider
     a natural frequency of 95 rad/s (15 Hz) with damping ratio 0.48: stable on the paper's move
@@ -317,7 +333,7 @@ def pd_controller(
         torque_limit=_limits(torque_limit),
         fk_tolerance=FK_TOLERANCE,
         geometry=model.geometry_record,
-        theta_nominal=model.theta,
+        theta_nominal=_nominal(model, theta_nominal),
         pd=PDGains(_diagonal("K_p", K_p), _diagonal("K_d", K_d), bool(feedforward)),
         sync=_unused_sync(),
         estimator=_unused_estimator(),
@@ -341,6 +357,7 @@ def as_controller(
     accel_estimate: str = "desired",
     accel_filter_rate: float = 10_000.0,
     kind: str = "as",
+    theta_nominal: np.ndarray | None = None,
 ) -> Controller:
     """Adaptive synchronization control, paper eqs. 8-18, with the SPEC 5.2 resolutions.
 
@@ -368,6 +385,9 @@ def as_controller(
         filtered at ``accel_filter_rate`` (rad/s). Stability limits: ``docs/controllers.md``.
     kind : str
         The label of the controller in outputs (``adaptive_controller`` passes ``"adaptive"``).
+    theta_nominal : ndarray, shape (6,), optional
+        The controller's nominal parameters, its starting ``theta_hat`` (default
+        ``model.theta``; a model error gives others).
     """
     if accel_estimate not in ACCEL_ESTIMATES:
         raise ValueError(
@@ -409,7 +429,7 @@ def as_controller(
         torque_limit=_limits(torque_limit),
         fk_tolerance=FK_TOLERANCE,
         geometry=model.geometry_record,
-        theta_nominal=model.theta,
+        theta_nominal=_nominal(model, theta_nominal),
         pd=_unused_pd(),
         sync=SyncGains(
             K_r=_diagonal("K_r", K_r),

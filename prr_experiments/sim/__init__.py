@@ -15,7 +15,7 @@ from prr_experiments.sim.setup import (
     reference_samples,
     sample_times,
 )
-from prr_experiments.sim.simulate import execute, simulate
+from prr_experiments.sim.simulate import execute, execute_replicates, simulate
 
 __all__ = [
     "PayloadSettings",
@@ -25,6 +25,7 @@ __all__ = [
     "SimSettings",
     "SimulationResult",
     "execute",
+    "execute_replicates",
     "prepare_run",
     "reference_samples",
     "sample_times",

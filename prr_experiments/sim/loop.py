@@ -248,6 +248,31 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
 
 
 @jit
+def run_replicates(plants, sensors, params, states, references, initial_state, substeps, logs):
+    """:func:`run_closed_loop` for every replicate (typed lists of their records, one log
+    each), in one compiled call; returns the outcomes as rows of an (R, 5) int array."""
+    count = len(plants)
+    outcomes = np.empty((count, 5), dtype=np.int64)
+    for r in range(count):
+        outcome = run_closed_loop(
+            plants[r],
+            sensors[r],
+            params[r],
+            states[r],
+            references,
+            initial_state,
+            substeps,
+            logs[r],
+        )
+        outcomes[r, 0] = outcome.status
+        outcomes[r, 1] = outcome.samples
+        outcomes[r, 2] = outcome.plant_detail
+        outcomes[r, 3] = outcome.control_status
+        outcomes[r, 4] = outcome.leg
+    return outcomes
+
+
+@jit
 def first_bad_pose(plant, poses):
     """Index of the first pose (rows of ``poses``, (n, 3)) that is unusable, with its status,
     detail and leg; ``(-1, COMPLETED, NONE, -1)`` if all are fine."""

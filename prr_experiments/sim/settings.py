@@ -109,6 +109,9 @@ class SimSettings:
         Total simulated time (s); overrides ``trajectory end + settle_time``.
     torque_limit : float, optional
         Motor torque saturation (N*m), None for none.
+    replicates : int
+        How many runs of the same setup with seeds ``s .. s + N - 1`` for every random effect
+        (sensor noise, disturbance noise, torque noise, random model errors).
     """
 
     control_rate: float = 10_000.0
@@ -123,8 +126,13 @@ class SimSettings:
     plant: str = "model"
     initial_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     sensor: SensorSettings = SensorSettings()
+    replicates: int = 1
 
     def __post_init__(self) -> None:
+        if int(self.replicates) != self.replicates or not 1 <= self.replicates <= 10_000:
+            raise ValueError(
+                f"sim.replicates = {self.replicates!r} is not allowed: an integer in [1, 10000]"
+            )
         _check("sim.control_rate", self.control_rate, 10.0, 1e6)
         if int(self.substeps) != self.substeps or not 1 <= self.substeps <= 1000:
             raise ValueError(

@@ -10,6 +10,7 @@ parameters).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -165,6 +166,19 @@ def sensor_model(
 
 
 @dataclass(frozen=True)
+class Replicate:
+    """What differs between the replicates of a run: the seeds of its random effects and the
+    records they make (and the controller, when the model error is random)."""
+
+    index: int
+    seeds: dict
+    controller: Controller
+    plant: PlantModel
+    sensor: SensorModel
+    params: ControllerParams
+
+
+@dataclass(frozen=True)
 class RunSetup:
     """A validated run, ready for :func:`prr_experiments.sim.simulate.execute`.
 
@@ -188,6 +202,9 @@ class RunSetup:
         The plant's ``(X, X_dot, z)`` at the first sample (bristles at rest).
     effects : PlantEffects
         The plant's real-world effects.
+    replicates : tuple of Replicate
+        ``settings.replicates`` of them; ``plant``, ``sensor``, ``params`` above are replicate
+        0's.
     """
 
     robot: PRRRobot
@@ -202,6 +219,7 @@ class RunSetup:
     params: ControllerParams
     initial_state: np.ndarray
     effects: PlantEffects
+    replicates: tuple = ()
 
     @property
     def theta_true(self) -> np.ndarray:
@@ -209,15 +227,42 @@ class RunSetup:
         return self.plant.payload.theta_after
 
 
+def _run_params(controller: Controller, settings: SimSettings, schedule) -> ControllerParams:
+    """The controller's parameters for this run: the torque limit of ``settings`` applied, the
+    oracle's true parameters filled in (the controller itself is never written)."""
+    params = controller.params
+    if settings.torque_limit is not None:
+        params = params._replace(
+            torque_limit=np.minimum(params.torque_limit, settings.torque_limit)
+        )
+    if params.estimator.mode == EstimatorMode.ORACLE:
+        # Simulation only: the oracle estimator is given the plant's true parameters.
+        params = params._replace(
+            estimator=params.estimator._replace(theta_true=schedule.theta_after.copy())
+        )
+    return params
+
+
+def _seeds(settings: SimSettings, effects: PlantEffects, replicate: int) -> dict:
+    return {
+        "sensor_seed": settings.sensor.seed + replicate,
+        "disturbance_seed": effects.disturbance.seed + replicate,
+        "actuator_seed": effects.actuator.seed + replicate,
+    }
+
+
 def prepare_run(
     robot: PRRRobot,
-    controller: Controller,
+    controller: Controller | Sequence[Controller],
     trajectory,
     settings: SimSettings | None = None,
     payload: PayloadSettings | None = None,
     effects: PlantEffects | None = None,
 ) -> RunSetup:
     """Check and assemble one run (nothing is simulated).
+
+    ``controller`` may be one controller per replicate (a random model error), else the one
+    controller runs every replicate.
 
     Raises
     ------
@@ -226,7 +271,14 @@ def prepare_run(
         the usable workspace (``key`` ``"trajectory"``); the initial offset starts the plant at
         an unusable pose; the MuJoCo plant cannot run the chosen effects.
     """
+    controllers = tuple(controller) if isinstance(controller, list | tuple) else (controller,)
     settings = SimSettings() if settings is None else settings
+    if len(controllers) not in (1, settings.replicates):
+        raise RunSetupError(
+            "sim.replicates",
+            f"{len(controllers)} controllers for sim.replicates = {settings.replicates}",
+        )
+    controller = controllers[0]
     payload = PayloadSettings() if payload is None else payload
     effects = PlantEffects() if effects is None else effects
     period = settings.control_period
@@ -258,16 +310,23 @@ def prepare_run(
                 f"would start at an unusable pose: {error}",
             ) from error
     schedule = payload_schedule(robot, payload, period)
-    params = controller.params
-    if settings.torque_limit is not None:
-        params = params._replace(
-            torque_limit=np.minimum(params.torque_limit, settings.torque_limit)
+    for other in controllers[1:]:
+        if not math.isclose(other.control_period, period, rel_tol=1e-12):
+            raise RunSetupError("sim.control_rate", "the replicates' controllers differ in period")
+    replicates = []
+    for index in range(settings.replicates):
+        own = controllers[index] if len(controllers) > 1 else controller
+        replicates.append(
+            Replicate(
+                index=index,
+                seeds=_seeds(settings, effects, index),
+                controller=own,
+                plant=plant_model(robot, settings, schedule, effects, times, index),
+                sensor=sensor_model(settings, robot, times.size, index),
+                params=_run_params(own, settings, schedule),
+            )
         )
-    if params.estimator.mode == EstimatorMode.ORACLE:
-        # Simulation only: the oracle estimator is given the plant's true parameters.
-        params = params._replace(
-            estimator=params.estimator._replace(theta_true=schedule.theta_after.copy())
-        )
+    first = replicates[0]
     references = References(
         np.ascontiguousarray(reference_array[:, 0:3]),
         np.ascontiguousarray(reference_array[:, 3:6]),
@@ -281,9 +340,10 @@ def prepare_run(
         times=times,
         reference_array=reference_array,
         references=references,
-        plant=plant_model(robot, settings, schedule, effects, times),
-        sensor=sensor_model(settings, robot, times.size),
-        params=params,
+        plant=first.plant,
+        sensor=first.sensor,
+        params=first.params,
         initial_state=initial_state,
         effects=effects,
+        replicates=tuple(replicates),
     )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from numba.typed import List
+
 from prr_experiments.control import Controller
 from prr_experiments.control.controllers import CONTROL_STATUS_TEXT
 from prr_experiments.control.records import ControlStatus
@@ -12,7 +14,7 @@ from prr_experiments.sim.plants import ModelPlant, ScipyPlant, run_stepped_loop
 from prr_experiments.sim.records import LoopOutcome, RunStatus, new_run_log
 from prr_experiments.sim.result import SimulationResult
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
-from prr_experiments.sim.setup import RunSetup, detail_text, prepare_run
+from prr_experiments.sim.setup import Replicate, RunSetup, detail_text, prepare_run
 
 
 def simulate(
@@ -23,7 +25,8 @@ def simulate(
     payload: PayloadSettings | None = None,
     effects: PlantEffects | None = None,
 ) -> SimulationResult:
-    """Simulate the sampled-data closed loop of ``controller`` on the plant ``robot``.
+    """Simulate the sampled-data closed loop of ``controller`` on the plant ``robot`` (the first
+    replicate; :func:`execute_replicates` of :func:`prepare_run` runs them all).
 
     Parameters
     ----------
@@ -54,31 +57,40 @@ def simulate(
     return execute(prepare_run(robot, controller, trajectory, settings, payload, effects))
 
 
-def make_plant(setup: RunSetup):
+def make_plant(setup: RunSetup, replicate: Replicate | None = None):
     """The :class:`~prr_experiments.sim.plants.Plant` of ``setup.settings`` (``plant`` and
-    ``integrator``)."""
+    ``integrator``) for ``replicate`` (default the first)."""
     settings = setup.settings
     period = settings.control_period
+    model = (replicate or setup.replicates[0]).plant
     if settings.plant == "mujoco":
         from prr_experiments.mujoco.plant import MujocoPlant
 
-        return MujocoPlant(setup.robot, setup.plant, setup.initial_state, period)
+        return MujocoPlant(setup.robot, model, setup.initial_state, period)
     if settings.integrator == "scipy":
-        return ScipyPlant(setup.plant, setup.initial_state, period, settings.rtol, settings.atol)
-    return ModelPlant(setup.plant, setup.initial_state, period, settings.substeps)
+        return ScipyPlant(model, setup.initial_state, period, settings.rtol, settings.atol)
+    return ModelPlant(model, setup.initial_state, period, settings.substeps)
 
 
-def execute(setup: RunSetup) -> SimulationResult:
-    """Run a prepared setup: the compiled loop for our RK4 plant, else the stepped loop."""
+def _compiled(setup: RunSetup) -> bool:
+    return setup.settings.integrator == "rk4" and setup.settings.plant == "model"
+
+
+def _metadata(setup: RunSetup) -> dict:
     settings = setup.settings
-    state = setup.controller.initial_state(setup.references.pose[0])
+    return {"integrator": settings.integrator, "substeps": settings.substeps, "plant": "model"}
+
+
+def _run_one(setup: RunSetup, replicate: Replicate) -> SimulationResult:
+    settings = setup.settings
+    state = replicate.controller.initial_state(setup.references.pose[0])
     log = new_run_log(setup.times.size)
-    metadata = {"integrator": settings.integrator, "substeps": settings.substeps, "plant": "model"}
-    if settings.integrator == "rk4" and settings.plant == "model":
+    metadata = _metadata(setup)
+    if _compiled(setup):
         outcome = loop.run_closed_loop(
-            setup.plant,
-            setup.sensor,
-            setup.params,
+            replicate.plant,
+            replicate.sensor,
+            replicate.params,
             state,
             setup.references,
             setup.initial_state,
@@ -86,13 +98,41 @@ def execute(setup: RunSetup) -> SimulationResult:
             log,
         )
     else:
-        plant = make_plant(setup)
+        plant = make_plant(setup, replicate)
         outcome = run_stepped_loop(
-            plant, setup.plant, setup.sensor, setup.params, state, setup.references, log
+            plant, replicate.plant, replicate.sensor, replicate.params, state, setup.references, log
         )
         if hasattr(plant, "metadata"):
             metadata = plant.metadata(int(outcome.samples))
-    return assemble_result(setup, outcome, log, metadata)
+    return assemble_result(setup, outcome, log, metadata, replicate)
+
+
+def execute(setup: RunSetup) -> SimulationResult:
+    """Run a prepared setup's first replicate: the compiled loop for our RK4 plant, else the
+    stepped loop (scipy, MuJoCo)."""
+    return _run_one(setup, setup.replicates[0])
+
+
+def execute_replicates(setup: RunSetup) -> list[SimulationResult]:
+    """Run every replicate of a prepared setup. On our RK4 plant all of them run in one
+    compiled call (:func:`prr_experiments.sim.loop.run_replicates`)."""
+    if len(setup.replicates) == 1 or not _compiled(setup):
+        return [_run_one(setup, replicate) for replicate in setup.replicates]
+    plants, sensors, params, states, logs = List(), List(), List(), List(), List()
+    for replicate in setup.replicates:
+        plants.append(replicate.plant)
+        sensors.append(replicate.sensor)
+        params.append(replicate.params)
+        states.append(replicate.controller.initial_state(setup.references.pose[0]))
+        logs.append(new_run_log(setup.times.size))
+    outcomes = loop.run_replicates(
+        plants, sensors, params, states, setup.references, setup.initial_state,
+        setup.settings.substeps, logs,
+    )  # fmt: skip
+    return [
+        assemble_result(setup, LoopOutcome(*row), log, _metadata(setup), replicate)
+        for row, log, replicate in zip(outcomes.tolist(), logs, setup.replicates, strict=True)
+    ]
 
 
 def failure_reason(outcome: LoopOutcome, times) -> str:
@@ -108,11 +148,14 @@ def failure_reason(outcome: LoopOutcome, times) -> str:
     return f"{status.name.lower()} at t = {when:.6g} s: {what}"
 
 
-def assemble_result(setup: RunSetup, outcome: LoopOutcome, log, metadata) -> SimulationResult:
+def assemble_result(
+    setup: RunSetup, outcome: LoopOutcome, log, metadata, replicate: Replicate
+) -> SimulationResult:
     """The :class:`SimulationResult` of the first ``outcome.samples`` rows of ``log``."""
     done = int(outcome.samples)
     signals = {name: values[:done] for name, values in log.signals._asdict().items()}
-    controller = setup.controller
+    controller = replicate.controller
+    metadata = {**metadata, "replicate": replicate.index, **replicate.seeds}
     estimator = controller.estimator.mode if controller.estimator is not None else "none"
     return SimulationResult(
         time=setup.times[:done],

@@ -120,3 +120,16 @@ def test_mujoco_plant_from_the_cli(cli):
     metrics = json.loads((_only_run_dir(cli.cwd / "outputs") / "metrics.json").read_text())
     assert metrics["status"] == "completed" and metrics["plant"] == "mujoco"
     assert 0 <= metrics["constraint_residual_max_m"] < 1e-6
+
+
+def test_cli_writes_replicates_and_a_single_run_is_unchanged(cli):
+    replicated = cli("sim.replicates=3", "sim.sensor.position_noise=1e-6", "output.figures=false")
+    assert replicated.returncode == 0, replicated.stderr
+    run_dir = next((cli.cwd / "outputs").rglob("replicates.parquet")).parent
+    rows = pd.read_parquet(run_dir / "replicates.parquet")
+    metrics = json.loads((run_dir / "metrics.json").read_text())
+    assert len(rows) == 3 and metrics["replicates"] == 3
+    frame = pd.read_parquet(run_dir / "timeseries.parquet")
+    assert "replicate" not in frame and len(frame) == metrics["samples"]
+    single = run_experiment(load_config([]))
+    assert "replicates" not in single.metrics and not single.replicate_metrics

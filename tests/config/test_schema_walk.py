@@ -42,6 +42,7 @@ OPTIONS = {
     "friction": ["coulomb", "stribeck", "lugre"],
     "disturbance": ["step", "impulse", "periodic", "white_noise"],
     "actuator": ["ideal", "lag"],
+    "mismatch": ["parameters", "calibration"],
 }
 SHORT = "sim.duration=0.002"  # keeps each accepted run to 21 samples
 
