@@ -5,7 +5,8 @@ Times, in one process, the compiled core and the plain-numpy reference of
 
 * one plant derivative ``d/dt (X, X_dot)``;
 * one controller step (A-S, composite estimator: FK, regressor, estimator update);
-* one paper run (30 ms simulated, 10 kHz control, 10 RK4 substeps), steady state;
+* one paper run (30 ms simulated, 10 kHz control, 10 RK4 substeps), steady state, also with
+  every real-world effect on;
 * the first paper run of a new process, with compilation (empty numba cache) and with the
   on-disk cache (measured in child processes, since this one has compiled already);
 * a sweep of ``--sweep-runs`` paper variants through ``prr-run --multirun`` with the joblib
@@ -36,7 +37,13 @@ from prr_experiments.control.records import ReferenceSample, new_signals
 from prr_experiments.control.step import controller_step
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
-from prr_experiments.sim import SimSettings, simulate
+from prr_experiments.sim import SensorSettings, SimSettings, simulate
+from prr_experiments.sim.effects import (
+    ActuatorSettings,
+    DisturbanceSettings,
+    FrictionSettings,
+    PlantEffects,
+)
 from prr_experiments.sim.records import References
 from prr_experiments.sim.setup import reference_samples, sample_times
 
@@ -156,12 +163,31 @@ def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
     reference = _best(
         lambda: numpy_closed_loop(robot, controller.params, theta, references, 10), repeat=2
     )
+    # Every real-world effect on at once (SPEC 13): its cost per control period.
+    effects = PlantEffects(
+        friction=FrictionSettings(law="lugre"),
+        disturbance=DisturbanceSettings(kind="white_noise", magnitude=20.0),
+        actuator=ActuatorSettings(
+            time_constant=5e-4, delay_samples=1, torque_constant_error=(0.02, -0.02, 0.0),
+            torque_noise=0.01,
+        ),
+    )  # fmt: skip
+    noisy = SimSettings(
+        sensor=SensorSettings(
+            position_noise=1e-6, encoder_counts=4096, velocity="filtered_difference"
+        )
+    )
+    simulate(robot, controller_factory(), trajectory, noisy, effects=effects)
+    with_effects = _best(
+        lambda: simulate(robot, controller_factory(), trajectory, noisy, effects=effects), repeat=10
+    )
     out = {
         "paper_run_ms": steady * 1e3,
         "paper_run_numpy_ms": reference * 1e3,
         "paper_run_simulated_ms": 30.0,
         "control_periods": references.shape[0],
         "period_model_us": steady / references.shape[0] * 1e6,
+        "period_model_effects_us": with_effects / references.shape[0] * 1e6,
     }
     try:
         import mujoco  # noqa: F401
@@ -263,6 +289,11 @@ def report(numbers: dict) -> str:
         f"{'  per control period, our plant (us)':34s}{numbers['period_model_us']:12.1f}"
         "   (controller + 10 RK4 substeps)"
     )
+    if "period_model_effects_us" in numbers:
+        lines.append(
+            f"{'  ... with every effect on (us)':34s}{numbers['period_model_effects_us']:12.1f}"
+            "   (LuGre, noise disturbance, lag, delay, gain errors, torque and sensor noise)"
+        )
     if "period_mujoco_us" in numbers:
         lines.append(
             f"{'  per control period, MuJoCo (us)':34s}{numbers['period_mujoco_us']:12.1f}"

@@ -72,7 +72,7 @@ def motor_force_into(actuator, start, target, offset, out):
         out[leg] = target[leg] + (start[leg] - target[leg]) * decay
 
 
-@jit(inline=True)
+@jit
 def rates_at_into(plant, theta, state, start, target, offset, k, terms, scratch, net, out):
     """``d/dt (X, X_dot, z)`` of the true plant ``offset`` seconds into the period from sample
     ``k``: the motors responding from ``start`` toward ``target`` (slider forces, N), friction,

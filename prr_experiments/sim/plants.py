@@ -13,6 +13,7 @@ takes the run's :class:`~prr_experiments.sim.records.PayloadSchedule`.
 
 from __future__ import annotations
 
+import math
 from typing import Protocol
 
 import numba
@@ -22,12 +23,7 @@ from scipy.integrate import solve_ivp
 from prr_experiments.control.records import ControlStatus
 from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.robot.kinematics import STATUS_OK
-from prr_experiments.sim.loop import (
-    control_sample,
-    end_of_period_force,
-    joint_state_into,
-    theta_at,
-)
+from prr_experiments.sim.loop import control_sample, joint_state_into, theta_at
 from prr_experiments.sim.plant import STATE_SIZE, command_motors, rates_at_into, rk4_period_into
 from prr_experiments.sim.records import LoopOutcome, PlantDetail, PlantModel, RunStatus
 
@@ -134,8 +130,9 @@ def run_stepped_loop(
     ``plant_model`` supplies the health checks (geometry and limits) of the platform state.
     """
     n = references.pose.shape[0]
-    sample = None
+    sample = command = None
     actuator = plant_model.actuator
+    lag_rate = actuator.lag_rate
     motor = np.zeros(3)
     target = np.empty(3)
     for k in range(n):
@@ -157,12 +154,17 @@ def run_stepped_loop(
         status, detail, control, leg = sample(*arguments)
         if status != RunStatus.COMPLETED:
             return LoopOutcome(status, k, detail, control, leg)
-        command_motors(actuator, log, k, motor, target)
+        if command is None:
+            command = command_motors.compile(
+                tuple(numba.typeof(a) for a in (actuator, log, k, motor, target))
+            )
+        command(actuator, log, k, motor, target)
         if k == n - 1:
             break
         if not plant.advance(k, motor, target):
             return LoopOutcome(
                 RunStatus.LEFT_WORKSPACE, k + 1, PlantDetail.UNREACHABLE, ControlStatus.OK, -1
             )
-        end_of_period_force(actuator, motor, target, params.period, motor)
+        if lag_rate > 0.0:
+            motor[:] = target + (motor - target) * math.exp(-lag_rate * params.period)
     return LoopOutcome(RunStatus.COMPLETED, n, PlantDetail.NONE, ControlStatus.OK, -1)
