@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from prr_experiments.robot import PARAMETER_NAMES
+from prr_experiments.robot import ESTIMABLE_PARAMETER_NAMES, PARAMETER_NAMES
 
 AXES = ("x", "y", "phi")
 #: Factor from SI to report units for each pose axis.
@@ -144,7 +144,8 @@ def run_metrics(result) -> dict[str, float | str | bool]:
     if "constraint_residual_max_m" in result.metadata:
         metrics["constraint_residual_max_m"] = result.metadata["constraint_residual_max_m"]
     final_error = relative_error(result.theta_hat[-1], result.theta_true)
-    for name, value in zip(PARAMETER_NAMES, final_error, strict=True):
+    names = ESTIMABLE_PARAMETER_NAMES[: final_error.size]
+    for name, value in zip(names, final_error, strict=True):
         metrics[f"theta_{name}_final_rel_err"] = float(value)
     return metrics
 

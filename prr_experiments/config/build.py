@@ -37,6 +37,7 @@ from prr_experiments.control import (
 from prr_experiments.control.controllers import ACCEL_ESTIMATES, ESTIMATOR_MODES, VARIANTS
 from prr_experiments.control.model_error import ModelError
 from prr_experiments.robot import PARAMETER_NAMES, PRRRobot, RobotGeometry, RobotParameters
+from prr_experiments.robot.geometry import ESTIMABLE_PARAMETER_NAMES, FRICTION_PARAMETER_NAMES
 from prr_experiments.sim import PayloadSettings, SensorSettings, SimSettings
 from prr_experiments.sim.effects import (
     ActuatorSettings,
@@ -511,11 +512,12 @@ def build_estimator(cfg: DictConfig) -> EstimatorSettings:
     if not isinstance(estimated, list) or not estimated:
         raise ConfigError(
             f"estimator.estimated = {shown(cfg.estimated)} is not allowed: a non-empty list of "
-            f"names from {list(PARAMETER_NAMES)}"
+            f"names from {list(ESTIMABLE_PARAMETER_NAMES)}"
         )
     initial_gain = None
+    count = 12 if any(str(name) in FRICTION_PARAMETER_NAMES for name in estimated) else 6
     if cfg.initial_gain is not None:
-        initial_gain = tuple(vector("estimator.initial_gain", cfg.initial_gain, 6).tolist())
+        initial_gain = tuple(vector("estimator.initial_gain", cfg.initial_gain, count).tolist())
     try:
         return EstimatorSettings(
             mode=mode,
@@ -531,6 +533,9 @@ def build_estimator(cfg: DictConfig) -> EstimatorSettings:
                 "estimator.gain_bound_ratio", cfg.gain_bound_ratio, 1.0, 1e12, low_open=True
             ),
             initial_gain=initial_gain,
+            coulomb_velocity=number(
+                "estimator.coulomb_velocity", cfg.coulomb_velocity, 0.0, 10.0, True, unit="m/s"
+            ),
         )
     except ValueError as error:
         raise _qualified("estimator", error) from error
@@ -655,6 +660,13 @@ CONDITIONAL_KEYS = {
         )
         for key in ("estimated", "adaptation_rate", "initial_gain")
     },
+    "estimator.coulomb_velocity": (
+        lambda c: (
+            c.estimator.mode != "none"
+            and any(str(name).startswith("coulomb_") for name in c.estimator.estimated)
+        ),
+        "a coulomb_i entry in estimator.estimated",
+    ),
 }
 
 

@@ -229,7 +229,9 @@ class EstimatorConfig:
     forgetting: float = _ESTIMATOR["forgetting"]  # lambda_0 (1/s)
     adaptation_rate: float = _ESTIMATOR["adaptation_rate"]  # P_kk(0) = rate / rms_k^2 (1/s)
     gain_bound_ratio: float = _ESTIMATOR["gain_bound_ratio"]  # k_0 = ratio * ||P(0)||
-    initial_gain: list[float] | None = None  # explicit diag P(0), six values
+    initial_gain: list[float] | None = None  # explicit diag P(0): 6 values (12 with friction)
+    # v_c (m/s) of tanh(v / v_c) in the Coulomb columns, when coulomb_i are estimated
+    coulomb_velocity: float = _ESTIMATOR["coulomb_velocity"]
 
 
 # ---------------------------------------------------------------------------- plant effects

@@ -35,9 +35,18 @@ from prr_experiments.control.records import (
     new_signals,
 )
 from prr_experiments.control.step import controller_step
-from prr_experiments.robot import PARAMETER_NAMES, PRRRobot
-from prr_experiments.robot.dynamics import new_state_terms, regressor_into, state_terms_into
-from prr_experiments.robot.geometry import N_PARAMETERS
+from prr_experiments.robot import PRRRobot
+from prr_experiments.robot.dynamics import (
+    friction_regressor_into,
+    new_state_terms,
+    regressor_into,
+    state_terms_into,
+)
+from prr_experiments.robot.geometry import (
+    ESTIMABLE_PARAMETER_NAMES,
+    FRICTION_PARAMETER_NAMES,
+    N_PARAMETERS,
+)
 
 ESTIMATOR_MODES = {mode.name.lower(): mode for mode in EstimatorMode}
 VARIANTS = ("printed", "lyapunov")
@@ -97,7 +106,16 @@ class EstimatorSettings:
     gain_bound_ratio : float
         ``k_0 = gain_bound_ratio * ||P(0)||`` (> 1: the SPEC requires ``||P(0)|| < k_0``).
     initial_gain : sequence of float, optional
-        Explicit diagonal of ``P(0)`` for all six parameters (overrides the scaling).
+        Explicit diagonal of ``P(0)`` for every parameter (6, or 12 with friction; overrides
+        the scaling).
+    coulomb_velocity : float
+        ``v_c`` of the smooth sign ``tanh(v / v_c)`` in the Coulomb columns of the regressor
+        (m/s), when ``estimated`` includes ``coulomb_i``.
+
+    ``estimated`` may include the per-leg friction entries ``coulomb_1..3`` and
+    ``viscous_1..3`` (SPEC 13): the controller's ``theta`` then has 12 entries, its regressor
+    the columns ``tanh(u_i / v_c)`` and ``u_i`` (row i), and their nominal values are 0 (the
+    controller starts not knowing the friction beyond Table 1's ``f_v``).
     """
 
     mode: str = "composite"
@@ -107,17 +125,22 @@ class EstimatorSettings:
     adaptation_rate: float = 20.0
     gain_bound_ratio: float = 10.0
     initial_gain: Sequence[float] | None = None
+    coulomb_velocity: float = 0.001
 
     def __post_init__(self) -> None:
         if self.mode not in ESTIMATOR_MODES:
             raise ValueError(
                 f"estimator.mode = {self.mode!r} is not allowed; allowed: {sorted(ESTIMATOR_MODES)}"
             )
-        unknown = [name for name in self.estimated if name not in PARAMETER_NAMES]
+        unknown = [name for name in self.estimated if name not in ESTIMABLE_PARAMETER_NAMES]
         if unknown:
             raise ValueError(
                 f"estimator.estimated = {list(self.estimated)} is not allowed: unknown "
-                f"{unknown}; allowed: {list(PARAMETER_NAMES)}"
+                f"{unknown}; allowed: {list(ESTIMABLE_PARAMETER_NAMES)}"
+            )
+        if not (math.isfinite(self.coulomb_velocity) and self.coulomb_velocity > 0):
+            raise ValueError(
+                f"estimator.coulomb_velocity = {self.coulomb_velocity!r} is not allowed: > 0 (m/s)"
             )
         for name in ("filter_rate", "adaptation_rate"):
             value = getattr(self, name)
@@ -132,9 +155,10 @@ class EstimatorSettings:
             )
         if self.initial_gain is not None:
             gain = np.asarray(self.initial_gain, dtype=float)
-            if gain.shape != (6,) or not np.all(np.isfinite(gain)) or np.any(gain <= 0):
+            count = self.parameter_count
+            if gain.shape != (count,) or not np.all(np.isfinite(gain)) or np.any(gain <= 0):
                 raise ValueError(
-                    f"estimator.initial_gain = {list(self.initial_gain)} is not allowed: six "
+                    f"estimator.initial_gain = {list(self.initial_gain)} is not allowed: {count} "
                     "finite values > 0 (P(0) must be positive definite)"
                 )
 
@@ -142,16 +166,24 @@ class EstimatorSettings:
     def is_oracle(self) -> bool:
         return self.mode == "oracle"
 
+    @property
+    def parameter_count(self) -> int:
+        """Entries of the controller's ``theta``: 12 if any friction entry is estimated, else 6."""
+        friction = any(name in FRICTION_PARAMETER_NAMES for name in self.estimated)
+        return len(ESTIMABLE_PARAMETER_NAMES) if friction else N_PARAMETERS
+
     def mask(self) -> np.ndarray:
-        return np.array([1.0 if name in self.estimated else 0.0 for name in PARAMETER_NAMES])
+        names = ESTIMABLE_PARAMETER_NAMES[: self.parameter_count]
+        return np.array([1.0 if name in self.estimated else 0.0 for name in names])
 
 
 @jit
-def _regressor_square_sums(geometry, references):
-    """Sum over samples and rows of ``Y(q_d, q_d_dot, q_d_dot, q_d_ddot)**2``, per column."""
+def _regressor_square_sums(geometry, references, count, coulomb_velocity):
+    """Sum over samples and rows of ``Y(q_d, q_d_dot, q_d_dot, q_d_ddot)**2``, per column
+    (``count`` columns: 6, or 12 with the friction ones)."""
     terms = new_state_terms()
-    regressor = np.empty((3, 6))
-    sums = np.zeros(6)
+    regressor = np.zeros((3, count))
+    sums = np.zeros(count)
     for k in range(references.shape[0]):
         pose = references[k, 0:3]
         rate = references[k, 3:6]
@@ -162,13 +194,17 @@ def _regressor_square_sums(geometry, references):
         q_dot = jac @ rate
         q_ddot = jac @ references[k, 6:9] + terms.jacobian_rate @ rate
         regressor_into(terms, q_dot, q_ddot, regressor)
-        for c in range(6):
+        if count > 6:
+            friction_regressor_into(q_dot, coulomb_velocity, regressor)
+        for c in range(count):
             for r in range(3):
                 sums[c] += regressor[r, c] ** 2
     return sums
 
 
-def regressor_column_rms(model: PRRRobot, references: np.ndarray) -> np.ndarray:
+def regressor_column_rms(
+    model: PRRRobot, references: np.ndarray, count: int = N_PARAMETERS, coulomb_velocity=1e-3
+) -> np.ndarray:
     """RMS of each column of ``Y(q_d, q_d_dot, q_d_dot, q_d_ddot)`` along ``references``.
 
     ``references`` has shape (n, 9) (``X_d, X_d_dot, X_d_ddot``); a controller knows its own
@@ -176,7 +212,9 @@ def regressor_column_rms(model: PRRRobot, references: np.ndarray) -> np.ndarray:
     along get 1 (their parameter is then not excited; ``P(0)`` stays finite).
     """
     references = np.ascontiguousarray(references, dtype=float)
-    sums = _regressor_square_sums(model.geometry_record, references)
+    sums = _regressor_square_sums(
+        model.geometry_record, references, int(count), float(coulomb_velocity)
+    )
     rms = np.sqrt(sums / (3 * len(references)))
     return np.where(rms > 0, rms, 1.0)
 
@@ -210,6 +248,7 @@ class Controller:
         """A fresh state: ``theta_hat`` nominal, ``P = P(0)``, filters at rest, and the forward
         kinematics warm start at ``home_pose`` (a real controller knows its homing pose)."""
         estimator = self.params.estimator
+        count = self.params.theta_nominal.shape[0]
         return ControllerState(
             samples=np.zeros(1, dtype=np.int64),
             pose_estimate=np.array(home_pose, dtype=float).reshape(3),
@@ -220,13 +259,15 @@ class Controller:
             estimator=EstimatorState(
                 theta_hat=self.params.theta_nominal.copy(),
                 gain=np.diag(estimator.initial_gain * estimator.estimated),
-                norm_vector=np.full(N_PARAMETERS, 1.0 / math.sqrt(N_PARAMETERS)),
-                filtered_momentum=np.zeros((3, N_PARAMETERS)),
-                filtered_transpose=np.zeros((3, N_PARAMETERS)),
-                filtered_friction=np.zeros((3, N_PARAMETERS)),
-                previous_momentum=np.zeros((3, N_PARAMETERS)),
-                previous_transpose=np.zeros((3, N_PARAMETERS)),
-                previous_friction=np.zeros((3, N_PARAMETERS)),
+                # 1/sqrt(6) on every entry: a unit vector on the six of Table 1, and the power
+                # iteration normalizes it anyway.
+                norm_vector=np.full(count, 1.0 / math.sqrt(N_PARAMETERS)),
+                filtered_momentum=np.zeros((3, count)),
+                filtered_transpose=np.zeros((3, count)),
+                filtered_friction=np.zeros((3, count)),
+                previous_momentum=np.zeros((3, count)),
+                previous_transpose=np.zeros((3, count)),
+                previous_friction=np.zeros((3, count)),
                 filtered_force=np.zeros(3),
             ),
         )
@@ -281,10 +322,16 @@ def _control_period(control_rate: float) -> float:
     return 1.0 / control_rate
 
 
-def _nominal(model: PRRRobot, theta_nominal) -> np.ndarray:
+def _nominal(model: PRRRobot, theta_nominal, count: int = N_PARAMETERS) -> np.ndarray:
+    """The controller's nominal ``theta`` (``count`` entries; the friction ones start at 0)."""
+    theta = np.zeros(count)
+    theta[:N_PARAMETERS] = (
+        model.theta
+        if theta_nominal is None
+        else np.array(theta_nominal, dtype=float).reshape(-1)[:N_PARAMETERS]
+    )
     if theta_nominal is None:
-        return model.theta
-    theta = np.array(theta_nominal, dtype=float).reshape(N_PARAMETERS)
+        return theta
     if not np.all(np.isfinite(theta)) or np.any(theta[:5] <= 0) or theta[5] < 0:
         raise ValueError(
             f"theta_nominal = {theta.tolist()} is not allowed: finite, the inertial entries > 0 "
@@ -304,7 +351,7 @@ def _unused_sync() -> SyncGains:
 
 def _unused_estimator() -> EstimatorParams:
     return EstimatorParams(
-        int(EstimatorMode.NONE), np.zeros(6), np.zeros(6), 1.0, 0.0, 1.0, np.full(6, np.nan)
+        int(EstimatorMode.NONE), np.zeros(6), np.zeros(6), 1.0, 0.0, 1.0, np.full(6, np.nan), 1e-3
     )
 
 
@@ -401,26 +448,30 @@ def as_controller(
         raise ValueError(f"variant = {variant!r} is not allowed; allowed: {list(VARIANTS)}")
     estimator = EstimatorSettings() if estimator is None else estimator
     mask = estimator.mask()
-    initial = np.zeros(N_PARAMETERS)
+    count = estimator.parameter_count
+    initial = np.zeros(count)
     gain_bound = 1.0
     if estimator.mode != "none":
         if estimator.initial_gain is not None:
             initial = np.asarray(estimator.initial_gain, dtype=float)
         elif references is not None:
-            initial = estimator.adaptation_rate / regressor_column_rms(model, references) ** 2
+            rms = regressor_column_rms(model, references, count, estimator.coulomb_velocity)
+            initial = estimator.adaptation_rate / rms**2
         else:
             raise ValueError(
                 "as_controller needs `references` (to scale P(0)) or estimator.initial_gain"
             )
         initial = initial * mask
         gain_bound = estimator.gain_bound_ratio * max(float(np.max(initial)), 1e-300)
-    theta_true = np.full(N_PARAMETERS, np.nan)
+    theta_true = np.full(count, np.nan)
     if estimator.is_oracle:
         if true_theta is None:
             raise ValueError(
                 "estimator.mode = 'oracle' needs the plant's true_theta (simulation only)"
             )
-        theta_true = np.array(true_theta, dtype=float).reshape(N_PARAMETERS)
+        theta_true = np.zeros(count)
+        true_theta = np.array(true_theta, dtype=float).reshape(-1)
+        theta_true[: min(count, true_theta.size)] = true_theta[:count]
     law = ControlLaw.AS_LYAPUNOV if variant == "lyapunov" else ControlLaw.AS_PRINTED
     params = ControllerParams(
         law=int(law),
@@ -429,7 +480,7 @@ def as_controller(
         torque_limit=_limits(torque_limit),
         fk_tolerance=FK_TOLERANCE,
         geometry=model.geometry_record,
-        theta_nominal=_nominal(model, theta_nominal),
+        theta_nominal=_nominal(model, theta_nominal, count),
         pd=_unused_pd(),
         sync=SyncGains(
             K_r=_diagonal("K_r", K_r),
@@ -448,6 +499,7 @@ def as_controller(
             forgetting=float(estimator.forgetting),
             gain_bound=float(gain_bound),
             theta_true=theta_true,
+            coulomb_velocity=float(estimator.coulomb_velocity),
         ),
     )
     return Controller(kind, model, params, estimator)

@@ -12,7 +12,7 @@ import numpy as np
 
 from prr_experiments._jit import jit
 from prr_experiments.control.records import EstimatorMode
-from prr_experiments.robot.dynamics import prediction_regressors_into
+from prr_experiments.robot.dynamics import friction_regressor_into, prediction_regressors_into
 from prr_experiments.robot.geometry import N_PARAMETERS
 from prr_experiments.robot.kinematics import inverse3_into
 
@@ -24,23 +24,24 @@ def spectral_norm(gain, vector):
     ``P`` changes little between samples, so two iterations from the last vector track the
     dominant eigenvalue; the Rayleigh quotient is returned and ``vector`` updated in place.
     """
-    product = np.empty(N_PARAMETERS)
+    count = gain.shape[0]
+    product = np.empty(count)
     for _ in range(2):
         size = 0.0
-        for r in range(N_PARAMETERS):
+        for r in range(count):
             total = 0.0
-            for c in range(N_PARAMETERS):
+            for c in range(count):
                 total += gain[r, c] * vector[c]
             product[r] = total
             size += total * total
         size = math.sqrt(size)
         if size == 0.0:
             return 0.0
-        for r in range(N_PARAMETERS):
+        for r in range(count):
             vector[r] = product[r] / size
     norm = 0.0
-    for r in range(N_PARAMETERS):
-        for c in range(N_PARAMETERS):
+    for r in range(count):
+        for c in range(count):
             norm += vector[r] * gain[r, c] * vector[c]
     return norm
 
@@ -64,12 +65,13 @@ def update_gain_matrix(gain, prediction_regressor, forgetting_rate, dt):
     if inverse3_into(inner, inner_inv) == 0.0:
         return
     correction = pw @ inner_inv @ pw.T
-    for r in range(N_PARAMETERS):
-        for c in range(N_PARAMETERS):
+    count = gain.shape[0]
+    for r in range(count):
+        for c in range(count):
             gain[r, c] = (gain[r, c] - correction[r, c]) / keep
     # Symmetrize against rounding.
-    for r in range(N_PARAMETERS):
-        for c in range(r + 1, N_PARAMETERS):
+    for r in range(count):
+        for c in range(r + 1, count):
             mean = 0.5 * (gain[r, c] + gain[c, r])
             gain[r, c] = mean
             gain[c, r] = mean
@@ -81,7 +83,7 @@ def filter_regressor(filtered, previous, current, alpha):
     linear-in-time input (trapezoidal average of the last two samples); ``previous`` becomes
     ``current``."""
     for r in range(3):
-        for c in range(N_PARAMETERS):
+        for c in range(filtered.shape[1]):
             average = 0.5 * (previous[r, c] + current[r, c])
             filtered[r, c] = alpha * filtered[r, c] + (1.0 - alpha) * average
             previous[r, c] = current[r, c]
@@ -107,7 +109,7 @@ def update_estimate(
         The state terms at the controller's measured ``(X_hat, X_hat_dot)``.
     pose_rate : ndarray, shape (3,)
         ``X_hat_dot``.
-    regressor : ndarray, shape (3, 6)
+    regressor : ndarray, shape (3, n)
         ``Y(q, q_dot, u, u_dot)`` of this sample's control law.
     sliding : ndarray, shape (3,)
         The sliding variable ``r``.
@@ -116,11 +118,15 @@ def update_estimate(
     """
     theta_hat = estimate.theta_hat
     gain = estimate.gain
+    count = theta_hat.shape[0]
     alpha = math.exp(-params.filter_rate * period)
-    momentum = np.empty((3, N_PARAMETERS))
-    transpose = np.empty((3, N_PARAMETERS))
-    friction = np.empty((3, N_PARAMETERS))
+    momentum = np.zeros((3, count))
+    transpose = np.zeros((3, count))
+    friction = np.zeros((3, count))
     prediction_regressors_into(terms, pose_rate, momentum, transpose, friction)
+    if count > N_PARAMETERS:
+        # The friction force is F_v(q_dot) = Y_v theta, with the per-leg columns at q_dot.
+        friction_regressor_into(terms.jacobian @ pose_rate, params.coulomb_velocity, friction)
     if first_sample:
         estimate.previous_momentum[:, :] = momentum
         estimate.previous_transpose[:, :] = transpose
@@ -133,9 +139,9 @@ def update_estimate(
     for r in range(3):
         filtered_force[r] = alpha * filtered_force[r] + (1.0 - alpha) * applied_force[r]
     # W theta = F[F_a] for the true theta (no acceleration needed).
-    prediction = np.empty((3, N_PARAMETERS))
+    prediction = np.empty((3, count))
     for r in range(3):
-        for c in range(N_PARAMETERS):
+        for c in range(count):
             prediction[r, c] = (
                 params.filter_rate * (momentum[r, c] - estimate.filtered_momentum[r, c])
                 - estimate.filtered_transpose[r, c]
@@ -156,6 +162,6 @@ def update_estimate(
     # theta_hat_dot = -P (Y^T r + W^T e_1); P is zero on the parameters not estimated.
     drive = regressor.T @ sliding + prediction.T @ prediction_error
     step = gain @ drive
-    for k in range(N_PARAMETERS):
+    for k in range(count):
         theta_hat[k] -= period * step[k] * params.estimated[k]
     return prediction_error

@@ -5,7 +5,9 @@ caches them like structs), so the code reads ``params.sync.K_r`` and ``state.est
 where it once read offsets into flat vectors. ``ControllerParams`` never changes during a run;
 ``ControllerState`` is what the controller keeps between samples (its arrays are updated in
 place, and every run starts from a fresh one); ``ControlSignals`` is one sample's output.
-All vectors over the legs have shape (3,), over the parameters ``theta`` shape (6,).
+All vectors over the legs have shape (3,), over the parameters ``theta`` shape (n,): n = 6
+(``PARAMETER_NAMES``), or 12 when an adaptive controller also estimates per-leg friction
+(``ESTIMABLE_PARAMETER_NAMES``); every (6,) below is (n,) then, every (3, 6) is (3, n).
 """
 
 from __future__ import annotations
@@ -80,7 +82,8 @@ class EstimatorParams(NamedTuple):
     filter_rate: float  # lambda_f (1/s)
     forgetting: float  # lambda_0 (1/s)
     gain_bound: float  # k_0
-    theta_true: np.ndarray  # (6,) the plant's parameters, ORACLE only (nan otherwise)
+    theta_true: np.ndarray  # (n,) the plant's parameters, ORACLE only (nan otherwise)
+    coulomb_velocity: float  # v_c of the friction columns' tanh(v / v_c) (m/s), n = 12 only
 
 
 class ControllerParams(NamedTuple):

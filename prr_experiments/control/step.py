@@ -20,7 +20,11 @@ from prr_experiments.control.laws import (
     printed_as_law,
 )
 from prr_experiments.control.records import ControlLaw, ControlStatus, EstimatorMode, JointMotion
-from prr_experiments.robot.dynamics import new_state_terms, regressor_into
+from prr_experiments.robot.dynamics import (
+    friction_regressor_into,
+    new_state_terms,
+    regressor_into,
+)
 from prr_experiments.robot.geometry import N_PARAMETERS
 
 
@@ -81,7 +85,7 @@ def controller_step(params, state, reference, q, q_dot, signals):
     )  # fmt: skip
     coupled = tracking.copy()
     sliding = np.zeros(3)
-    regressor = np.zeros((3, N_PARAMETERS))
+    regressor = np.zeros((3, params.theta_nominal.shape[0]))
     if params.law == ControlLaw.PD:
         force = pd_law(params, reference, desired, tracking, tracking_rate)
     else:
@@ -91,6 +95,9 @@ def controller_step(params, state, reference, q, q_dot, signals):
             coupled, ref_rate, ref_accel = printed_as_law(params, state, reference, motion)
         sliding = q_dot - ref_rate  # r (eq. 12, first line)
         regressor_into(measured, ref_rate, ref_accel, regressor)
+        if regressor.shape[1] > N_PARAMETERS:
+            # Friction at the reference velocity u, as the inertial part (Slotine and Li).
+            friction_regressor_into(ref_rate, params.estimator.coulomb_velocity, regressor)
         force = (
             regressor @ state.estimator.theta_hat
             - params.sync.K_r * sliding

@@ -8,10 +8,16 @@ from prr_experiments.robot.errors import (
     StrokeLimitError,
     UnreachablePoseError,
 )
-from prr_experiments.robot.geometry import PARAMETER_NAMES, RobotGeometry, RobotParameters
+from prr_experiments.robot.geometry import (
+    ESTIMABLE_PARAMETER_NAMES,
+    PARAMETER_NAMES,
+    RobotGeometry,
+    RobotParameters,
+)
 from prr_experiments.robot.model import PRRRobot
 
 __all__ = [
+    "ESTIMABLE_PARAMETER_NAMES",
     "PARAMETER_NAMES",
     "ForwardKinematicsError",
     "GuideSingularityError",

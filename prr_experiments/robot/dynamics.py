@@ -18,6 +18,8 @@ Joint space (paper eq. 4): with ``G_b = K_b J_P^-1``,
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from prr_experiments._jit import jit
@@ -269,6 +271,17 @@ def regressor_into(terms, ref_rate, ref_accel, regressor_out):
     for leg in range(3):
         regressor_out[leg, FRICTION_INDEX] = ref_rate[leg]
     return True
+
+
+@jit(inline=True)
+def friction_regressor_into(velocity, coulomb_velocity, out):
+    """The per-leg friction columns 6-11 of a (3, 12) regressor at slider velocities
+    ``velocity``: ``tanh(v_i / v_c)`` for ``F_c,i`` and ``v_i`` for ``f_v,i``, in row i only."""
+    for leg in range(3):
+        for c in range(6, 12):
+            out[leg, c] = 0.0
+        out[leg, 6 + leg] = math.tanh(velocity[leg] / coulomb_velocity)
+        out[leg, 9 + leg] = velocity[leg]
 
 
 @jit(inline=True)

@@ -23,6 +23,19 @@ PARAMETER_NAMES = (
     "viscous_friction",
 )
 N_PARAMETERS = len(PARAMETER_NAMES)
+#: Per-leg friction entries an adaptive controller may add to its ``theta`` (SPEC 13): the
+#: Coulomb force ``F_c,i`` (N) and an extra viscous coefficient ``f_v,i`` (N s/m) of each slider.
+FRICTION_PARAMETER_NAMES = (
+    "coulomb_1",
+    "coulomb_2",
+    "coulomb_3",
+    "viscous_1",
+    "viscous_2",
+    "viscous_3",
+)
+#: Every entry a controller's ``theta`` can have: the six of ``PARAMETER_NAMES``, then the
+#: friction ones (a ``theta`` with them has 12 entries).
+ESTIMABLE_PARAMETER_NAMES = PARAMETER_NAMES + FRICTION_PARAMETER_NAMES
 
 
 def _validate_positive(name: str, value: float) -> None:

@@ -175,7 +175,7 @@ def control_sample(k, plant, plant_state, joint_state, sensor, params, state, re
             else RunStatus.CONTROLLER_FAILED
         )
         return failed, PlantDetail.NONE, control, -1
-    for j in range(6):
+    for j in range(state.estimator.theta_hat.shape[0]):
         log.theta_hat[k, j] = state.estimator.theta_hat[j]
         log.gain_diagonal[k, j] = state.estimator.gain[j, j]
     return RunStatus.COMPLETED, PlantDetail.NONE, ControlStatus.OK, -1

@@ -148,8 +148,8 @@ class RunLog(NamedTuple):
     friction_force: np.ndarray  # (n, 3) friction force on each slider at the sample (N)
     q_measured: np.ndarray  # (n, 3)
     q_dot_measured: np.ndarray  # (n, 3)
-    theta_hat: np.ndarray  # (n, 6) the controller's estimate after the sample
-    gain_diagonal: np.ndarray  # (n, 6) diagonal of its P after the sample
+    theta_hat: np.ndarray  # (n, p) the controller's estimate after the sample (p = 6 or 12)
+    gain_diagonal: np.ndarray  # (n, p) diagonal of its P after the sample
     signals: ControlSignals  # each (n, 3)
 
 
@@ -163,8 +163,8 @@ class LoopOutcome(NamedTuple):
     leg: int  # the leg concerned (0-based), -1 for none
 
 
-def new_run_log(n: int) -> RunLog:
-    """A zeroed log of ``n`` samples."""
+def new_run_log(n: int, parameters: int = 6) -> RunLog:
+    """A zeroed log of ``n`` samples for a controller with ``parameters`` entries of theta."""
     signals = ControlSignals(*(np.zeros((n, 3)) for _ in ControlSignals._fields))
     return RunLog(
         pose=np.zeros((n, 3)),
@@ -175,7 +175,7 @@ def new_run_log(n: int) -> RunLog:
         friction_force=np.zeros((n, 3)),
         q_measured=np.zeros((n, 3)),
         q_dot_measured=np.zeros((n, 3)),
-        theta_hat=np.zeros((n, 6)),
-        gain_diagonal=np.zeros((n, 6)),
+        theta_hat=np.zeros((n, parameters)),
+        gain_diagonal=np.zeros((n, parameters)),
         signals=signals,
     )

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from prr_experiments.robot import PARAMETER_NAMES
+from prr_experiments.robot import ESTIMABLE_PARAMETER_NAMES
 
 #: Signals with shape (n, 3) and the names of their columns in :meth:`to_dataframe`.
 VECTOR_SIGNALS = {
@@ -96,7 +96,7 @@ class SimulationResult:
         error = self.pose_error
         for j, label in enumerate(("x_err", "y_err", "phi_err")):
             columns[label] = error[:, j]
-        for j, name in enumerate(PARAMETER_NAMES):
+        for j, name in enumerate(ESTIMABLE_PARAMETER_NAMES[: self.theta_hat.shape[1]]):
             columns[f"theta_hat_{name}"] = self.theta_hat[:, j]
             columns[f"P_{name}"] = self.gain_diagonal[:, j]
         frame = pd.DataFrame(columns)

@@ -28,6 +28,7 @@ from prr_experiments.sim.effects import (
 from prr_experiments.sim.loop import first_bad_pose
 from prr_experiments.sim.plant import STATE_SIZE
 from prr_experiments.sim.records import (
+    FrictionLaw,
     HealthLimits,
     PayloadSchedule,
     PlantDetail,
@@ -227,7 +228,20 @@ class RunSetup:
         return self.plant.payload.theta_after
 
 
-def _run_params(controller: Controller, settings: SimSettings, schedule) -> ControllerParams:
+def true_parameters(theta: np.ndarray, friction, count: int) -> np.ndarray:
+    """The plant's ``theta`` with ``count`` entries: ``theta`` (6,) and, for 12, the per-leg
+    friction a controller's friction columns stand for: the Coulomb force (0 for the viscous
+    law; for Stribeck and LuGre the best Coulomb-plus-viscous description, not exact) and the
+    viscous coefficient beyond the shared ``f_v``."""
+    if count <= theta.size:
+        return theta[:count].copy()
+    coulomb = friction.coulomb if friction.law != FrictionLaw.VISCOUS else np.zeros(3)
+    return np.concatenate([theta, coulomb, friction.viscous - theta[5]])
+
+
+def _run_params(
+    controller: Controller, settings: SimSettings, schedule, friction
+) -> ControllerParams:
     """The controller's parameters for this run: the torque limit of ``settings`` applied, the
     oracle's true parameters filled in (the controller itself is never written)."""
     params = controller.params
@@ -237,9 +251,8 @@ def _run_params(controller: Controller, settings: SimSettings, schedule) -> Cont
         )
     if params.estimator.mode == EstimatorMode.ORACLE:
         # Simulation only: the oracle estimator is given the plant's true parameters.
-        params = params._replace(
-            estimator=params.estimator._replace(theta_true=schedule.theta_after.copy())
-        )
+        truth = true_parameters(schedule.theta_after, friction, params.theta_nominal.size)
+        params = params._replace(estimator=params.estimator._replace(theta_true=truth))
     return params
 
 
@@ -316,14 +329,15 @@ def prepare_run(
     replicates = []
     for index in range(settings.replicates):
         own = controllers[index] if len(controllers) > 1 else controller
+        plant = plant_model(robot, settings, schedule, effects, times, index)
         replicates.append(
             Replicate(
                 index=index,
                 seeds=_seeds(settings, effects, index),
                 controller=own,
-                plant=plant_model(robot, settings, schedule, effects, times, index),
+                plant=plant,
                 sensor=sensor_model(settings, robot, times.size, index),
-                params=_run_params(own, settings, schedule),
+                params=_run_params(own, settings, schedule, plant.friction),
             )
         )
     first = replicates[0]

@@ -14,7 +14,13 @@ from prr_experiments.sim.plants import ModelPlant, ScipyPlant, run_stepped_loop
 from prr_experiments.sim.records import LoopOutcome, RunStatus, new_run_log
 from prr_experiments.sim.result import SimulationResult
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
-from prr_experiments.sim.setup import Replicate, RunSetup, detail_text, prepare_run
+from prr_experiments.sim.setup import (
+    Replicate,
+    RunSetup,
+    detail_text,
+    prepare_run,
+    true_parameters,
+)
 
 
 def simulate(
@@ -84,7 +90,7 @@ def _metadata(setup: RunSetup) -> dict:
 def _run_one(setup: RunSetup, replicate: Replicate) -> SimulationResult:
     settings = setup.settings
     state = replicate.controller.initial_state(setup.references.pose[0])
-    log = new_run_log(setup.times.size)
+    log = new_run_log(setup.times.size, replicate.params.theta_nominal.size)
     metadata = _metadata(setup)
     if _compiled(setup):
         outcome = loop.run_closed_loop(
@@ -124,7 +130,7 @@ def execute_replicates(setup: RunSetup) -> list[SimulationResult]:
         sensors.append(replicate.sensor)
         params.append(replicate.params)
         states.append(replicate.controller.initial_state(setup.references.pose[0]))
-        logs.append(new_run_log(setup.times.size))
+        logs.append(new_run_log(setup.times.size, replicate.params.theta_nominal.size))
     outcomes = loop.run_replicates(
         plants, sensors, params, states, setup.references, setup.initial_state,
         setup.settings.substeps, logs,
@@ -176,7 +182,9 @@ def assemble_result(
         controller=controller.kind,
         estimator=estimator,
         oracle=controller.is_oracle,
-        theta_true=setup.theta_true,
+        theta_true=true_parameters(
+            setup.theta_true, replicate.plant.friction, controller.params.theta_nominal.size
+        ),
         theta_nominal=controller.model.theta,
         control_rate=setup.settings.control_rate,
         metadata=metadata,
