@@ -199,13 +199,14 @@ def replicate_summary(rows: list[dict]) -> dict:
     )
     summary["replicates"] = len(rows)
     summary["replicates_completed"] = len(completed)
-    numeric = [
-        key
-        for key, value in first.items()
-        if isinstance(value, int | float)
-        and not isinstance(value, bool)
-        and key not in REPLICATE_KEYS
-    ]
+    # Every metric any completed replicate has (a replicate that failed at its first sample
+    # has only the header keys).
+    numeric = []
+    for row in completed or rows:
+        for key, value in row.items():
+            is_number = isinstance(value, int | float) and not isinstance(value, bool)
+            if is_number and key not in REPLICATE_KEYS and key not in numeric:
+                numeric.append(key)
     for key in numeric:
         values = np.array([row.get(key, math.nan) for row in completed], dtype=float)
         if values.size == 0:

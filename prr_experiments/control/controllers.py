@@ -94,7 +94,8 @@ class EstimatorSettings:
         ``none``: no adaptation.
     estimated : sequence of str
         Entries of ``theta`` that are adapted; the rest stay nominal. Default: the payload's
-        two (platform mass and inertia) and friction (the paper's 3x3 ``P`` implies three).
+        two (platform mass and inertia) and the slider's effective mass (the paper's 3x3 ``P``
+        implies three).
     filter_rate : float
         ``lambda_f`` of the filter ``lambda_f / (p + lambda_f)`` (1/s).
     forgetting : float
@@ -137,6 +138,13 @@ class EstimatorSettings:
             raise ValueError(
                 f"estimator.estimated = {list(self.estimated)} is not allowed: unknown "
                 f"{unknown}; allowed: {list(ESTIMABLE_PARAMETER_NAMES)}"
+            )
+        per_leg = [name for name in self.estimated if name.startswith("viscous_")]
+        if per_leg and "viscous_friction" in self.estimated:
+            raise ValueError(
+                f"estimator.estimated = {list(self.estimated)} is not allowed: viscous_friction "
+                f"with {per_leg} (its regressor column is the sum of theirs, so the estimator "
+                "cannot tell them apart); estimate one or the other"
             )
         if not (math.isfinite(self.coulomb_velocity) and self.coulomb_velocity > 0):
             raise ValueError(

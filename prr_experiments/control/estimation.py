@@ -79,9 +79,10 @@ def update_gain_matrix(gain, prediction_regressor, forgetting_rate, dt):
 
 @jit(inline=True)
 def filter_regressor(filtered, previous, current, alpha):
-    """First-order filter ``lambda_f / (p + lambda_f)`` of a (3, 6) signal, exact for a
-    linear-in-time input (trapezoidal average of the last two samples); ``previous`` becomes
-    ``current``."""
+    """First-order filter ``lambda_f / (p + lambda_f)`` of a (3, n) signal sampled every period:
+    ``F <- a F + (1 - a) (previous + current) / 2`` with ``a = exp(-lambda_f T)``, the
+    trapezoidal average standing in for the input over the period (second-order accurate in
+    ``lambda_f T``, not exact); ``previous`` becomes ``current``."""
     for r in range(3):
         for c in range(filtered.shape[1]):
             average = 0.5 * (previous[r, c] + current[r, c])

@@ -17,6 +17,12 @@ import numpy as np
 from prr_experiments.sim.records import ActuatorModel, Disturbance, FrictionLaw, FrictionModel
 
 FRICTION_LAWS = ("none", "coulomb", "stribeck", "lugre")
+#: Each random effect draws from its own stream (the seed and this key), so equal seeds give
+#: independent noises; the sensor noise keeps the plain seed it always had.
+DISTURBANCE_STREAM = 1
+ACTUATOR_STREAM = 2
+#: LuGre's canonical viscous coefficient sigma_2 (N s/m, Canudas de Wit et al. 1995).
+LUGRE_VISCOUS = 0.4
 DISTURBANCE_KINDS = ("none", "step", "impulse", "periodic", "white_noise")
 DISTURBANCE_TARGETS = ("sliders", "platform")
 
@@ -60,7 +66,8 @@ class FrictionSettings:
         ``v_c`` of the Coulomb law's smooth sign ``tanh(v / v_c)`` (m/s); the Stribeck law uses
         ``v_brk / 10`` (Simscape).
     viscous : 3 floats, optional
-        ``f_v`` (N s/m); LuGre's ``sigma_2``.
+        ``f_v`` (N s/m); LuGre's ``sigma_2``. None: the robot's ``f_v`` (LuGre: the canonical
+        0.4 N s/m).
     bristle_stiffness, bristle_damping : 3 floats
         LuGre's ``sigma_0`` (N/m) and ``sigma_1`` (N s/m).
     """
@@ -94,11 +101,20 @@ class FrictionSettings:
                 f"friction.static = {list(static)} is not allowed: each >= friction.coulomb = "
                 f"{list(coulomb)} (the static force is the peak of the Stribeck curve)"
             )
-        if self.law == "lugre" and any(s <= 0 for s in static):
+        if self.law == "lugre" and any(c <= 0 for c in coulomb):
             raise ValueError(
-                f"friction.static = {list(static)} is not allowed: each > 0 (LuGre divides by "
-                "g(v) = F_c + (F_s - F_c) exp(-(v/v_s)^2))"
+                f"friction.coulomb = {list(coulomb)} is not allowed: each > 0 for LuGre (it "
+                "divides by g(v) = F_c + (F_s - F_c) exp(-(v/v_s)^2), which tends to F_c)"
             )
+        for name in (
+            "coulomb",
+            "static",
+            "stribeck_velocity",
+            "coulomb_velocity",
+            "bristle_stiffness",
+            "bristle_damping",
+        ) + (("viscous",) if self.viscous is not None else ()):
+            object.__setattr__(self, name, _legs(f"friction.{name}", getattr(self, name)))
 
 
 def friction_model(settings: FrictionSettings, robot_viscous: float) -> FrictionModel:
@@ -109,11 +125,12 @@ def friction_model(settings: FrictionSettings, robot_viscous: float) -> Friction
         "stribeck": FrictionLaw.STRIBECK,
         "lugre": FrictionLaw.LUGRE,
     }[settings.law]
-    viscous = (
-        np.full(3, float(robot_viscous))
-        if settings.law == "none" or settings.viscous is None
-        else np.array(settings.viscous, dtype=float)
-    )
+    if settings.law == "none" or (settings.viscous is None and settings.law != "lugre"):
+        viscous = np.full(3, float(robot_viscous))
+    elif settings.viscous is None:
+        viscous = np.full(3, LUGRE_VISCOUS)
+    else:
+        viscous = np.array(settings.viscous, dtype=float)
     return FrictionModel(
         law=int(law),
         viscous=viscous,
@@ -213,7 +230,7 @@ def _waveform(settings: DisturbanceSettings, times: np.ndarray, period: float, s
             2 * np.pi * settings.frequency * (times - settings.start_time) + settings.phase
         )
         return np.repeat((after * wave)[:, None], 3, axis=1) * settings.magnitude
-    rng = np.random.default_rng(settings.seed + seed_offset)
+    rng = np.random.default_rng([settings.seed + seed_offset, DISTURBANCE_STREAM])
     white = rng.standard_normal((n, 3))
     keep = math.exp(-2 * math.pi * settings.bandwidth * period)
     # y_k = a y_(k-1) + sqrt(1 - a^2) w_k keeps unit variance at every sample (stationary).
@@ -276,6 +293,7 @@ class ActuatorSettings:
                 f"actuator.torque_constant_error = {errors.tolist()} is not allowed: three "
                 "finite values > -1 (the motor gives (1 + g) times the command)"
             )
+        object.__setattr__(self, "torque_constant_error", tuple(errors.tolist()))
         if not (math.isfinite(self.torque_noise) and self.torque_noise >= 0):
             raise ValueError(
                 f"actuator.torque_noise = {self.torque_noise!r} is not allowed: a number >= 0 (N*m)"
@@ -297,7 +315,7 @@ def actuator_model(
     """The compiled actuators over ``n`` samples (``seed_offset``: replicate)."""
     noise = np.zeros((n, 3))
     if settings.torque_noise > 0:
-        rng = np.random.default_rng(settings.seed + seed_offset)
+        rng = np.random.default_rng([settings.seed + seed_offset, ACTUATOR_STREAM])
         noise[:] = settings.torque_noise * rng.standard_normal((n, 3))
     return ActuatorModel(
         lag_rate=0.0 if settings.time_constant == 0 else 1.0 / settings.time_constant,

@@ -135,11 +135,14 @@ def run_stepped_loop(
     lag_rate = actuator.lag_rate
     motor = np.zeros(3)
     target = np.empty(3)
+    padded = np.zeros(STATE_SIZE)  # plants without bristle states (MuJoCo) give (X, X_dot)
     for k in range(n):
+        platform = plant.platform_state()
+        padded[: len(platform)] = platform
         arguments = (
             k,
             plant_model,
-            np.ascontiguousarray(plant.platform_state(), dtype=float),
+            padded,
             np.ascontiguousarray(plant.joint_state(), dtype=float),
             sensor,
             params,

@@ -185,7 +185,7 @@ def assemble_result(
         theta_true=true_parameters(
             setup.theta_true, replicate.plant.friction, controller.params.theta_nominal.size
         ),
-        theta_nominal=controller.model.theta,
+        theta_nominal=controller.params.theta_nominal.copy(),
         control_rate=setup.settings.control_rate,
         metadata=metadata,
         **signals,

@@ -182,6 +182,10 @@ def test_bad_controller_settings(robot, make, message):
         ({"gain_bound_ratio": 1.0}, "gain_bound_ratio = 1.0 is not allowed"),
         ({"initial_gain": [1, 1, 1, 1, 1, -1]}, "positive definite"),
         ({"filter_rate": 0.0}, "filter_rate = 0.0 is not allowed"),
+        (
+            {"estimated": ("viscous_friction", "viscous_1")},
+            "cannot tell them apart",
+        ),
     ],
 )
 def test_bad_estimator_settings(kwargs, message):

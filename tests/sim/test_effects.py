@@ -341,3 +341,34 @@ def test_bad_effect_settings_name_their_key():
         ActuatorSettings(torque_constant_error=(-1.0, 0.0, 0.0))
     with pytest.raises(ValueError, match="disturbance.kind = 'gust'"):
         DisturbanceSettings(kind="gust")
+    with pytest.raises(ValueError, match=r"friction.coulomb = .* each > 0 for LuGre"):
+        FrictionSettings(law="lugre", coulomb=(0.0, 1.0, 1.0))
+
+
+def test_random_effects_with_equal_seeds_are_independent(robot):
+    """Sensor, disturbance and torque noise each draw from their own stream."""
+    n = 20_000
+    effects = PlantEffects(
+        disturbance=DisturbanceSettings(
+            kind="white_noise", magnitude=1.0, start_time=0.0, bandwidth=1e5
+        ),
+        actuator=ActuatorSettings(torque_noise=1.0),
+    )
+    plant = _plant(robot, effects, n)
+    from prr_experiments.sim.setup import sensor_model
+
+    sensor = sensor_model(SimSettings(sensor=SensorSettings(position_noise=1e-3)), robot, n)
+    streams = [
+        plant.disturbance.slider_force[:, 0],
+        plant.actuator.torque_noise[:, 0],
+        sensor.position_noise[:, 0],
+    ]
+    correlations = np.corrcoef(streams)
+    assert np.all(np.abs(correlations[np.triu_indices(3, 1)]) < 0.05), correlations
+
+
+def test_scalar_friction_values_mean_every_leg(robot):
+    settings = FrictionSettings(law="coulomb", coulomb=5.0, viscous=0.0)
+    force, _ = _friction(settings, [1.0, -1.0, 1.0])
+    np.testing.assert_allclose(force, 5.0 * np.tanh(1.0 / 1e-3) * np.array([1, -1, 1]))
+    assert ActuatorSettings(torque_constant_error=0.1).torque_constant_error == (0.1, 0.1, 0.1)
