@@ -27,7 +27,6 @@ from prr_experiments.robot.kinematics import (
 from prr_experiments.sim.plant import (
     command_motors,
     friction_into,
-    motor_force_into,
     rk4_period_into,
 )
 from prr_experiments.sim.records import LoopOutcome, PlantDetail, RunStatus, VelocitySource
@@ -182,12 +181,6 @@ def control_sample(k, plant, plant_state, joint_state, sensor, params, state, re
 
 
 @jit
-def end_of_period_force(actuator, start, target, period, out):
-    """The motors' slider force at the end of a period (the next period's start)."""
-    motor_force_into(actuator, start, target, period, out)
-
-
-@jit
 def run_closed_loop(plant, sensor, params, state, references, initial_state, substeps, log):
     """The whole fixed-step run on the compiled plant model.
 
@@ -225,7 +218,7 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
         )
         if status != RunStatus.COMPLETED:
             return LoopOutcome(status, k, detail, control, leg)
-        command_motors(plant.actuator, log, k, motor, target)
+        command_motors(plant.actuator, log, k, period, motor, target)
         if k == n - 1:
             break
         kinematic = rk4_period_into(
@@ -243,7 +236,6 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
             return LoopOutcome(
                 RunStatus.LEFT_WORKSPACE, k + 1, PlantDetail.UNREACHABLE, ControlStatus.OK, -1
             )
-        end_of_period_force(plant.actuator, motor, target, period, motor)
     return LoopOutcome(RunStatus.COMPLETED, n, PlantDetail.NONE, ControlStatus.OK, -1)
 
 

@@ -149,9 +149,17 @@ def rk4_period_into(plant, theta, k, start, target, state, period, substeps, ter
 
 
 @jit
-def command_motors(actuator, log, k, motor, target):
-    """At sample ``k``, after the controller: the motors' target force into ``target`` and,
-    without lag, ``motor`` (their force now) set to it; logs the applied force."""
+def command_motors(actuator, log, k, period, motor, target):
+    """At sample ``k``, after the controller: ``motor`` (their slider force now, in place) and
+    ``target`` (the force they head for over the coming period, written).
+
+    ``motor`` and ``target`` carry over from sample ``k - 1``: with a lag the motors have
+    spent that period responding toward the old target, so ``motor`` first becomes
+    :func:`motor_force_into` at the period's end; without a lag it is the new target. The
+    applied force is logged.
+    """
+    if k > 0 and actuator.lag_rate > 0.0:
+        motor_force_into(actuator, motor, target, period, motor)
     motor_target_into(actuator, log.signals.torque, k, target)
     if actuator.lag_rate <= 0.0:
         for leg in range(3):

@@ -13,7 +13,6 @@ takes the run's :class:`~prr_experiments.sim.records.PayloadSchedule`.
 
 from __future__ import annotations
 
-import math
 from typing import Protocol
 
 import numba
@@ -132,7 +131,6 @@ def run_stepped_loop(
     n = references.pose.shape[0]
     sample = command = None
     actuator = plant_model.actuator
-    lag_rate = actuator.lag_rate
     motor = np.zeros(3)
     target = np.empty(3)
     padded = np.zeros(STATE_SIZE)  # plants without bristle states (MuJoCo) give (X, X_dot)
@@ -159,15 +157,13 @@ def run_stepped_loop(
             return LoopOutcome(status, k, detail, control, leg)
         if command is None:
             command = command_motors.compile(
-                tuple(numba.typeof(a) for a in (actuator, log, k, motor, target))
+                tuple(numba.typeof(a) for a in (actuator, log, k, params.period, motor, target))
             )
-        command(actuator, log, k, motor, target)
+        command(actuator, log, k, params.period, motor, target)
         if k == n - 1:
             break
         if not plant.advance(k, motor, target):
             return LoopOutcome(
                 RunStatus.LEFT_WORKSPACE, k + 1, PlantDetail.UNREACHABLE, ControlStatus.OK, -1
             )
-        if lag_rate > 0.0:
-            motor[:] = target + (motor - target) * math.exp(-lag_rate * params.period)
     return LoopOutcome(RunStatus.COMPLETED, n, PlantDetail.NONE, ControlStatus.OK, -1)
