@@ -36,7 +36,7 @@ from prr_experiments.control import as_controller
 from prr_experiments.control.records import ReferenceSample, new_signals
 from prr_experiments.control.step import controller_step
 from prr_experiments.robot import PRRRobot
-from prr_experiments.robot.dynamics import new_state_terms, plant_derivative_into
+from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.sim import SensorSettings, SimSettings, simulate
 from prr_experiments.sim.effects import (
     ActuatorSettings,
@@ -44,8 +44,9 @@ from prr_experiments.sim.effects import (
     FrictionSettings,
     PlantEffects,
 )
-from prr_experiments.sim.records import References
-from prr_experiments.sim.setup import reference_samples, sample_times
+from prr_experiments.sim.plant import STATE_SIZE, rates_at_into
+from prr_experiments.sim.records import PayloadSchedule, References
+from prr_experiments.sim.setup import plant_model, reference_samples, sample_times
 
 TARGETS = {
     "plant_derivative_us": 1.0,
@@ -56,9 +57,9 @@ TARGETS = {
 
 
 @jit
-def _repeat_plant(count, geometry, theta, state, force, terms, scratch, out):
+def _repeat_plant(count, plant, theta, state, start, target, offset, k, terms, scratch, net, out):
     for _ in range(count):
-        plant_derivative_into(geometry, theta, state, force, terms, scratch, out)
+        rates_at_into(plant, theta, state, start, target, offset, k, terms, scratch, net, out)
     return out[3]
 
 
@@ -94,15 +95,20 @@ def _paper_setup():
 
 
 def bench_plant(robot) -> dict:
+    """One right-hand side of the plant the closed loop integrates (the ideal plant: Table 1's
+    viscous friction, no disturbance, ideal motors), against the numpy twin's."""
     theta = robot.parameters.with_payload(1.0).theta()
+    plant = plant_model(robot, SimSettings(), PayloadSchedule(theta, theta, 0))
     state = np.array([0.01, 0.005, 0.6, 1.0, 0.5, 40.0])
     force = np.array([3000.0, -2000.0, 1000.0])
-    terms, scratch, out = new_state_terms(), np.empty((4, 3, 3)), np.empty(6)
-    args = (robot.geometry_record, theta, state, force, terms, scratch, out)
+    padded = np.zeros(STATE_SIZE)
+    padded[:6] = state
+    terms, scratch, net, out = new_state_terms(), np.empty((4, 3, 3)), np.empty(3), np.empty(9)
+    args = (plant, theta, padded, force, force, 0.0, 0, terms, scratch, net, out)
     _repeat_plant(10, *args)
     count = 200_000
     compiled = _best(lambda: _repeat_plant(count, *args)) / count
-    python_call = _best(lambda: [plant_derivative_into(*args) for _ in range(20_000)]) / 20_000
+    python_call = _best(lambda: [rates_at_into(*args) for _ in range(20_000)]) / 20_000
     model = NumpyModel(robot)
     reference = (
         _best(lambda: [model.plant_derivative(theta, state, force) for _ in range(2_000)]) / 2_000
