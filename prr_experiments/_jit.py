@@ -5,9 +5,11 @@ checks) instead of raising inside compiled code; ``cache=True``: compiled once p
 
 Numba keys each cached function on its own file only, so a function that calls a jitted
 function from another file keeps a stale copy of it when only that other file changes. The
-cache therefore lives in a directory named after a hash of the whole package's source
-(``~/.cache/prr-experiments/numba-<hash>``, or ``$XDG_CACHE_HOME``): any change to any module
-compiles afresh. A ``NUMBA_CACHE_DIR`` set by the user wins.
+cache therefore lives in a directory named after a hash of the numeric core's source (this
+file and the packages holding compiled functions, ``CORE_PACKAGES``;
+``~/.cache/prr-experiments/numba-<hash>``, or ``$XDG_CACHE_HOME``): any change to the core
+compiles afresh, while a change to the reports or the CLI does not. A ``NUMBA_CACHE_DIR`` set
+by the user wins.
 """
 
 import hashlib
@@ -15,10 +17,18 @@ import os
 from pathlib import Path
 
 
+# Every package that defines or imports compiled functions; a jitted function may only call
+# code from these.
+CORE_PACKAGES = ("robot", "control", "sim", "bench")
+
+
 def _source_hash() -> str:
-    digest = hashlib.sha256()
-    for path in sorted(Path(__file__).parent.rglob("*.py")):
-        digest.update(path.read_bytes())
+    package = Path(__file__).parent
+    digest = hashlib.sha256(Path(__file__).read_bytes())
+    for name in CORE_PACKAGES:
+        for path in sorted((package / name).rglob("*.py")):
+            digest.update(path.relative_to(package).as_posix().encode())
+            digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
 
