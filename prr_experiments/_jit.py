@@ -16,7 +16,6 @@ import hashlib
 import os
 from pathlib import Path
 
-
 # Every package that defines or imports compiled functions; a jitted function may only call
 # code from these.
 CORE_PACKAGES = ("robot", "control", "sim", "bench")
