@@ -36,7 +36,6 @@ from prr_experiments.control import as_controller
 from prr_experiments.control.records import ReferenceSample, new_signals
 from prr_experiments.control.step import controller_step
 from prr_experiments.robot import PRRRobot
-from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.sim import SensorSettings, SimSettings, simulate
 from prr_experiments.sim.effects import (
     ActuatorSettings,
@@ -44,7 +43,7 @@ from prr_experiments.sim.effects import (
     FrictionSettings,
     PlantEffects,
 )
-from prr_experiments.sim.plant import STATE_SIZE, rates_at_into
+from prr_experiments.sim.plant import STATE_SIZE, new_plant_work, rates_at_into
 from prr_experiments.sim.records import PayloadSchedule, References
 from prr_experiments.sim.setup import plant_model, reference_samples, sample_times
 
@@ -57,9 +56,9 @@ TARGETS = {
 
 
 @jit
-def _repeat_plant(count, plant, theta, state, start, target, offset, k, terms, scratch, net, out):
+def _repeat_plant(count, plant, theta, state, start, target, offset, k, work, out):
     for _ in range(count):
-        rates_at_into(plant, theta, state, start, target, offset, k, terms, scratch, net, out)
+        rates_at_into(plant, theta, state, start, target, offset, k, work, out)
     return out[3]
 
 
@@ -103,8 +102,7 @@ def bench_plant(robot) -> dict:
     force = np.array([3000.0, -2000.0, 1000.0])
     padded = np.zeros(STATE_SIZE)
     padded[:6] = state
-    terms, scratch, net, out = new_state_terms(), np.empty((4, 3, 3)), np.empty(3), np.empty(9)
-    args = (plant, theta, padded, force, force, 0.0, 0, terms, scratch, net, out)
+    args = (plant, theta, padded, force, force, 0.0, 0, new_plant_work(), np.empty(STATE_SIZE))
     _repeat_plant(10, *args)
     count = 200_000
     compiled = _best(lambda: _repeat_plant(count, *args)) / count

@@ -47,6 +47,7 @@ from prr_experiments.robot.geometry import (
     FRICTION_PARAMETER_NAMES,
     N_PARAMETERS,
 )
+from prr_experiments.robot.linalg import mat_vec
 
 ESTIMATOR_MODES = {mode.name.lower(): mode for mode in EstimatorMode}
 VARIANTS = ("printed", "lyapunov")
@@ -199,8 +200,8 @@ def _regressor_square_sums(geometry, references, count, coulomb_velocity):
         if status != 0:
             continue
         jac = terms.jacobian
-        q_dot = jac @ rate
-        q_ddot = jac @ references[k, 6:9] + terms.jacobian_rate @ rate
+        q_dot = mat_vec(jac, rate)
+        q_ddot = mat_vec(jac, references[k, 6:9]) + mat_vec(terms.jacobian_rate, rate)
         regressor_into(terms, q_dot, q_ddot, regressor)
         if count > 6:
             friction_regressor_into(q_dot, coulomb_velocity, regressor)
@@ -278,6 +279,8 @@ class Controller:
                 previous_friction=np.zeros((3, count)),
                 filtered_force=np.zeros(3),
             ),
+            desired_terms=new_state_terms(),
+            measured_terms=new_state_terms(),
         )
 
     def step(self, state: ControllerState, reference, q, q_dot) -> ControlSignals:

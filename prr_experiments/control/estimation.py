@@ -15,6 +15,7 @@ from prr_experiments.control.records import EstimatorMode
 from prr_experiments.robot.dynamics import friction_regressor_into, prediction_regressors_into
 from prr_experiments.robot.geometry import N_PARAMETERS
 from prr_experiments.robot.kinematics import inverse3_into
+from prr_experiments.robot.linalg import mat_mat, mat_mat_t, mat_t_vec, mat_vec
 
 
 @jit(inline=True)
@@ -57,14 +58,14 @@ def update_gain_matrix(gain, prediction_regressor, forgetting_rate, dt):
     directions with ``P = 0`` (parameters not estimated) stay zero.
     """
     keep = 1.0 - forgetting_rate * dt
-    pw = gain @ prediction_regressor.T  # (6, 3)
-    inner = prediction_regressor @ pw  # (3, 3)
+    pw = mat_mat_t(gain, prediction_regressor)  # (6, 3)
+    inner = mat_mat(prediction_regressor, pw)  # (3, 3)
     for r in range(3):
         inner[r, r] += keep / dt
     inner_inv = np.empty((3, 3))
     if inverse3_into(inner, inner_inv) == 0.0:
         return
-    correction = pw @ inner_inv @ pw.T
+    correction = mat_mat_t(mat_mat(pw, inner_inv), pw)
     count = gain.shape[0]
     for r in range(count):
         for c in range(count):
@@ -127,7 +128,9 @@ def update_estimate(
     prediction_regressors_into(terms, pose_rate, momentum, transpose, friction)
     if count > N_PARAMETERS:
         # The friction force is F_v(q_dot) = Y_v theta, with the per-leg columns at q_dot.
-        friction_regressor_into(terms.jacobian @ pose_rate, params.coulomb_velocity, friction)
+        friction_regressor_into(
+            mat_vec(terms.jacobian, pose_rate), params.coulomb_velocity, friction
+        )
     if first_sample:
         estimate.previous_momentum[:, :] = momentum
         estimate.previous_transpose[:, :] = transpose
@@ -150,19 +153,19 @@ def update_estimate(
             )
     prediction_error = np.zeros(3)
     if params.mode == EstimatorMode.COMPOSITE:
-        prediction_error = prediction @ theta_hat
+        prediction_error = mat_vec(prediction, theta_hat)
         for r in range(3):
             prediction_error[r] -= filtered_force[r]
     elif params.mode == EstimatorMode.ORACLE:
         # Simulation only: the true parameters are known here and nowhere else.
-        prediction_error = prediction @ (theta_hat - params.theta_true)
+        prediction_error = mat_vec(prediction, theta_hat - params.theta_true)
     if params.mode == EstimatorMode.COMPOSITE or params.mode == EstimatorMode.ORACLE:
         norm = spectral_norm(gain, estimate.norm_vector)
         forgetting_rate = params.forgetting * (1.0 - norm / params.gain_bound)
         update_gain_matrix(gain, prediction, forgetting_rate, period)
     # theta_hat_dot = -P (Y^T r + W^T e_1); P is zero on the parameters not estimated.
-    drive = regressor.T @ sliding + prediction.T @ prediction_error
-    step = gain @ drive
+    drive = mat_t_vec(regressor, sliding) + mat_t_vec(prediction, prediction_error)
+    step = mat_vec(gain, drive)
     for k in range(count):
         theta_hat[k] -= period * step[k] * params.estimated[k]
     return prediction_error

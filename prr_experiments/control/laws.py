@@ -21,19 +21,20 @@ from prr_experiments.robot.kinematics import (
     inverse3_into,
     jacobian_into,
 )
+from prr_experiments.robot.linalg import mat_vec
 
 
 @jit(inline=True)
-def desired_joint_motion(geometry, reference, desired):
+def desired_joint_motion(geometry, reference, desired, with_basis):
     """``(ok, q_d_dot, q_d_ddot)`` of the reference sample; ``desired`` (StateTerms) is filled
-    at ``(X_d, X_d_dot)`` (so ``desired.q`` is ``q_d``). ``ok`` is False if ``X_d`` is
-    unreachable."""
-    status, _, _ = state_terms_into(geometry, reference.pose, reference.rate, desired)
+    at ``(X_d, X_d_dot)`` (so ``desired.q`` is ``q_d``), its inertia basis only if
+    ``with_basis``. ``ok`` is False if ``X_d`` is unreachable."""
+    status, _, _ = state_terms_into(geometry, reference.pose, reference.rate, desired, with_basis)
     if status != STATUS_OK:
         return False, np.zeros(3), np.zeros(3)
     jac_d = desired.jacobian
-    q_d_dot = jac_d @ reference.rate
-    q_d_ddot = jac_d @ reference.accel + desired.jacobian_rate @ reference.rate
+    q_d_dot = mat_vec(jac_d, reference.rate)
+    q_d_ddot = mat_vec(jac_d, reference.accel) + mat_vec(desired.jacobian_rate, reference.rate)
     return True, q_d_dot, q_d_ddot
 
 
@@ -56,7 +57,7 @@ def estimate_pose(params, pose_estimate, q, q_dot, measured, jac):
     jac_inv = np.empty((3, 3))
     if jacobian_into(params.geometry, pose, q, jac) == 0.0 or inverse3_into(jac, jac_inv) == 0.0:
         return 2, np.zeros(3)
-    pose_rate = jac_inv @ q_dot
+    pose_rate = mat_vec(jac_inv, q_dot)
     state_terms_into(params.geometry, pose, pose_rate, measured)
     return 0, pose_rate
 
@@ -111,7 +112,9 @@ def printed_as_law(params, state, reference, motion):
     accel = q_d_ddot
     if params.sync.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE:
         accel = filtered_acceleration(params, state, motion.q_dot)
-    sync_rate = params.sync.K_C * (accel - jac_rate @ reference.rate - jac @ reference.accel)
+    sync_rate = params.sync.K_C * (
+        accel - mat_vec(jac_rate, reference.rate) - mat_vec(jac, reference.accel)
+    )
     coupled_rate = tracking_rate + gamma * sync_rate
     ref_accel = q_d_ddot - gamma * (accel - q_d_ddot) - lam * coupled_rate
     return coupled, ref_rate, ref_accel
@@ -140,11 +143,13 @@ def lyapunov_as_law(params, state, reference, motion):
             sigma[leg] = sync_gain[leg] * tracking[leg]
     coupled = tracking + gamma * sigma
     coupling = gamma * sync_gain
-    ref_rate = (q_d_dot + coupling * (jac @ reference.rate) - lam * coupled) / (1.0 + coupling)
+    ref_rate = (q_d_dot + coupling * mat_vec(jac, reference.rate) - lam * coupled) / (
+        1.0 + coupling
+    )
     coupled_rate = tracking_rate + gamma * eps
     ref_accel = (
         q_d_ddot
-        + coupling * (jac_rate @ reference.rate + jac @ reference.accel)
+        + coupling * (mat_vec(jac_rate, reference.rate) + mat_vec(jac, reference.accel))
         - lam * coupled_rate
     ) / (1.0 + coupling)
     for leg in range(3):

@@ -17,7 +17,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from prr_experiments.robot.records import Geometry
+from prr_experiments.robot.records import Geometry, StateTerms
 
 
 class ControlLaw(IntEnum):
@@ -130,6 +130,10 @@ class ControllerState(NamedTuple):
     previous_q_dot: np.ndarray  # FILTERED_DIFFERENCE: the last measured q_dot
     acceleration_estimate: np.ndarray  # FILTERED_DIFFERENCE: filtered q_ddot estimate
     estimator: EstimatorState
+    # Work arrays each step refills (kept here so that a step allocates none of them): the
+    # terms at the reference (X_d, X_d_dot) and at the measured (X_hat, X_hat_dot).
+    desired_terms: StateTerms
+    measured_terms: StateTerms
 
 
 class ReferenceSample(NamedTuple):

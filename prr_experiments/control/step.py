@@ -22,10 +22,10 @@ from prr_experiments.control.laws import (
 from prr_experiments.control.records import ControlLaw, ControlStatus, EstimatorMode, JointMotion
 from prr_experiments.robot.dynamics import (
     friction_regressor_into,
-    new_state_terms,
     regressor_into,
 )
 from prr_experiments.robot.geometry import N_PARAMETERS
+from prr_experiments.robot.linalg import mat_vec
 
 
 @jit(inline=True)
@@ -62,11 +62,15 @@ def controller_step(params, state, reference, q, q_dot, signals):
     ControlStatus
         ``OK`` or the reason the step could not be computed (then ``signals`` is incomplete).
     """
-    desired = new_state_terms()
-    reachable, q_d_dot, q_d_ddot = desired_joint_motion(params.geometry, reference, desired)
+    desired = state.desired_terms
+    # Only PD's feedforward needs the inertia basis at the reference.
+    feedforward = params.law == ControlLaw.PD and params.pd.feedforward
+    reachable, q_d_dot, q_d_ddot = desired_joint_motion(
+        params.geometry, reference, desired, feedforward
+    )
     if not reachable:
         return ControlStatus.REFERENCE_UNREACHABLE
-    measured = new_state_terms()
+    measured = state.measured_terms
     jac = np.empty((3, 3))
     pose_status, pose_rate = estimate_pose(params, state.pose_estimate, q, q_dot, measured, jac)
     if pose_status == 1:
@@ -78,7 +82,7 @@ def controller_step(params, state, reference, q, q_dot, signals):
     tracking = q - q_d
     tracking_rate = q_dot - q_d_dot
     # eps = K_C (e_dot + J_P (J_P^-1 - J_Pd^-1) q_d_dot) = K_C (q_dot - J_P(q) X_d_dot)  (eq. 8)
-    synchronization = params.sync.K_C * (q_dot - jac @ reference.rate)
+    synchronization = params.sync.K_C * (q_dot - mat_vec(jac, reference.rate))
     motion = JointMotion(
         q_dot, q_d_dot, q_d_ddot, tracking, tracking_rate, synchronization, jac,
         measured.jacobian_rate,
@@ -99,7 +103,7 @@ def controller_step(params, state, reference, q, q_dot, signals):
             # Friction at the reference velocity u, as the inertial part (Slotine and Li).
             friction_regressor_into(ref_rate, params.estimator.coulomb_velocity, regressor)
         force = (
-            regressor @ state.estimator.theta_hat
+            mat_vec(regressor, state.estimator.theta_hat)
             - params.sync.K_r * sliding
             - params.sync.K_e * coupled
         )  # eq. 15

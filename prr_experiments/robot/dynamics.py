@@ -26,10 +26,13 @@ from prr_experiments._jit import jit
 from prr_experiments.robot.kinematics import (
     STATUS_GUIDE_SINGULAR,
     STATUS_OK,
+    STATUS_UNREACHABLE,
+    _joint_offset,
     inverse3_into,
     inverse_kinematics_into,
     velocity_maps_into,
 )
+from prr_experiments.robot.linalg import mat_mat, mat_t_vec, mat_vec
 from prr_experiments.robot.records import N_INERTIAL, StateTerms
 
 #: Index of viscous friction ``f_v`` in ``theta``.
@@ -75,6 +78,122 @@ def inertia_basis_into(terms):
                 bias_basis[4, r, c] += jac[leg, r] * jac_rate[leg, c]
 
 
+@jit(inline=True)
+def mass_and_bias_into(geometry, theta, pose, pose_rate, jac_out, mass_out, bias_out):
+    """The plant's forward-dynamics terms at ``(X, X_dot)`` in one pass, without the inertia
+    basis: ``J_P`` into ``jac_out`` (3, 3), ``M(X)`` into ``mass_out`` (3, 3) and the bias
+    ``n = N(X, X_dot) X_dot`` into ``bias_out`` (3,), for the parameters ``theta``.
+
+    The same sums as :func:`inertia_basis_into` contracted with ``theta`` and ``X_dot`` as
+    they are formed (``M = sum_b K_b^T M_b K_b``, ``n = sum_b K_b^T M_b K_b_dot X_dot``), so
+    only vectors along ``X_dot`` are built: the link midpoint's bias acceleration
+    ``V_i_dot X_dot = (u_i (J_i_dot . X_dot) - phi_dot^2 c_i) / 2`` and the link's
+    ``w_i_dot . X_dot = (E d_i) . (-phi_dot^2 c_i - u_i (J_i_dot . X_dot)) / L^2`` (the term in
+    ``d_i_dot`` vanishes: ``(E d_dot) . d_dot = 0``). This is what the closed loop integrates;
+    :func:`state_terms_into` keeps the basis the controller's regressors need.
+
+    Returns a kinematics status (``STATUS_OK``, ``STATUS_UNREACHABLE`` or
+    ``STATUS_GUIDE_SINGULAR``).
+    """
+    points, directions = geometry.guide_points, geometry.guide_directions
+    joints = geometry.platform_joints
+    link_length = geometry.link_length
+    inv_length_sq = 1.0 / (link_length * link_length)
+    platform_mass, platform_inertia = theta[0], theta[1]
+    link_mass, link_inertia, slider_mass = theta[2], theta[3], theta[4]
+    cos_phi = math.cos(pose[2])
+    sin_phi = math.sin(pose[2])
+    xd, yd, phid = pose_rate[0], pose_rate[1], pose_rate[2]
+    m00 = platform_mass
+    m11 = platform_mass
+    m22 = platform_inertia
+    m01 = 0.0
+    m02 = 0.0
+    m12 = 0.0
+    n0 = 0.0
+    n1 = 0.0
+    n2 = 0.0
+    for leg in range(3):
+        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
+        ux = directions[leg, 0]
+        uy = directions[leg, 1]
+        wx = pose[0] + cx - points[leg, 0]
+        wy = pose[1] + cy - points[leg, 1]
+        along = wx * ux + wy * uy
+        across = -wx * uy + wy * ux
+        radicand = link_length * link_length - across * across
+        if not radicand >= 0.0:
+            return STATUS_UNREACHABLE
+        rho = along + geometry.branches[leg] * math.sqrt(radicand)
+        ecx = -cy
+        ecy = cx
+        dx = wx - rho * ux
+        dy = wy - rho * uy
+        delta = dx * ux + dy * uy
+        if delta == 0.0:
+            return STATUS_GUIDE_SINGULAR
+        a2 = dx * ecx + dy * ecy
+        j0 = dx / delta
+        j1 = dy / delta
+        j2 = a2 / delta
+        jac_out[leg, 0] = j0
+        jac_out[leg, 1] = j1
+        jac_out[leg, 2] = j2
+        bdx = xd + phid * ecx
+        bdy = yd + phid * ecy
+        rho_rate = j0 * xd + j1 * yd + j2 * phid
+        ddx = bdx - rho_rate * ux
+        ddy = bdy - rho_rate * uy
+        delta_rate = ddx * ux + ddy * uy
+        a2d = ddx * ecx + ddy * ecy - phid * (dx * cx + dy * cy)
+        # J_i_dot . X_dot, the slider's bias acceleration.
+        rate_along = ddx * xd + ddy * yd + a2d * phid
+        slider_bias = (rate_along - (dx * xd + dy * yd + a2 * phid) * delta_rate / delta) / delta
+        # Link midpoint velocity map V_i = (u_i J_i + K_B) / 2, rows (v0, v1).
+        v00 = 0.5 * (ux * j0 + 1.0)
+        v01 = 0.5 * (ux * j1)
+        v02 = 0.5 * (ux * j2 + ecx)
+        v10 = 0.5 * (uy * j0)
+        v11 = 0.5 * (uy * j1 + 1.0)
+        v12 = 0.5 * (uy * j2 + ecy)
+        spin_sq = phid * phid
+        link_bias_x = 0.5 * (ux * slider_bias - spin_sq * cx)
+        link_bias_y = 0.5 * (uy * slider_bias - spin_sq * cy)
+        # Link spin row w_i = (E d) . (K_B - u J) / L^2 with E d = (-dy, dx).
+        w0 = (-dy * (1.0 - ux * j0) + dx * (-uy * j0)) * inv_length_sq
+        w1 = (-dy * (-ux * j1) + dx * (1.0 - uy * j1)) * inv_length_sq
+        w2 = (-dy * (ecx - ux * j2) + dx * (ecy - uy * j2)) * inv_length_sq
+        spin_bias = (
+            -dy * (-spin_sq * cx - ux * slider_bias) + dx * (-spin_sq * cy - uy * slider_bias)
+        ) * inv_length_sq
+        m00 += link_mass * (v00 * v00 + v10 * v10) + link_inertia * w0 * w0 + slider_mass * j0 * j0
+        m11 += link_mass * (v01 * v01 + v11 * v11) + link_inertia * w1 * w1 + slider_mass * j1 * j1
+        m22 += link_mass * (v02 * v02 + v12 * v12) + link_inertia * w2 * w2 + slider_mass * j2 * j2
+        m01 += link_mass * (v00 * v01 + v10 * v11) + link_inertia * w0 * w1 + slider_mass * j0 * j1
+        m02 += link_mass * (v00 * v02 + v10 * v12) + link_inertia * w0 * w2 + slider_mass * j0 * j2
+        m12 += link_mass * (v01 * v02 + v11 * v12) + link_inertia * w1 * w2 + slider_mass * j1 * j2
+        link_part = link_mass * link_bias_x
+        link_part_y = link_mass * link_bias_y
+        spin_part = link_inertia * spin_bias
+        slider_part = slider_mass * slider_bias
+        n0 += v00 * link_part + v10 * link_part_y + w0 * spin_part + j0 * slider_part
+        n1 += v01 * link_part + v11 * link_part_y + w1 * spin_part + j1 * slider_part
+        n2 += v02 * link_part + v12 * link_part_y + w2 * spin_part + j2 * slider_part
+    mass_out[0, 0] = m00
+    mass_out[1, 1] = m11
+    mass_out[2, 2] = m22
+    mass_out[0, 1] = m01
+    mass_out[1, 0] = m01
+    mass_out[0, 2] = m02
+    mass_out[2, 0] = m02
+    mass_out[1, 2] = m12
+    mass_out[2, 1] = m12
+    bias_out[0] = n0
+    bias_out[1] = n1
+    bias_out[2] = n2
+    return STATUS_OK
+
+
 @jit
 def new_state_terms():
     """Uninitialized :class:`StateTerms` work arrays for :func:`state_terms_into`."""
@@ -92,8 +211,10 @@ def new_state_terms():
 
 
 @jit(inline=True)
-def state_terms_into(geometry, pose, pose_rate, terms):
-    """Fill ``terms`` (a :class:`StateTerms`, from :func:`new_state_terms`) for ``(X, X_dot)``.
+def state_terms_into(geometry, pose, pose_rate, terms, with_basis=True):
+    """Fill ``terms`` (a :class:`StateTerms`, from :func:`new_state_terms`) for ``(X, X_dot)``;
+    without ``with_basis`` only ``q`` and the velocity maps (the inertia basis is left as it
+    was).
 
     Returns ``(status, leg, min_delta_ratio)``: ``status`` is ``STATUS_OK`` or the inverse
     kinematics' failure with its ``leg``; ``min_delta_ratio`` is ``delta_i / L`` of the leg
@@ -114,7 +235,8 @@ def state_terms_into(geometry, pose, pose_rate, terms):
         terms.link_spin,
         terms.link_spin_rate,
     )
-    inertia_basis_into(terms)
+    if with_basis:
+        inertia_basis_into(terms)
     return STATUS_OK, -1, ratio
 
 
@@ -232,9 +354,9 @@ def joint_space_into(terms, theta, inertia_out, coriolis_out):
     if inverse3_into(jac, jac_inv) == 0.0:
         return False
     # C = J^-T (N - M J^-1 J_dot) J^-1.
-    inner = bias - mass @ (jac_inv @ jac_rate)
-    inertia_out[:, :] = jac_inv.T @ mass @ jac_inv
-    coriolis_out[:, :] = jac_inv.T @ inner @ jac_inv
+    inner = bias - mat_mat(mass, mat_mat(jac_inv, jac_rate))
+    inertia_out[:, :] = mat_mat(mat_mat(jac_inv.T, mass), jac_inv)
+    coriolis_out[:, :] = mat_mat(mat_mat(jac_inv.T, inner), jac_inv)
     return True
 
 
@@ -253,8 +375,8 @@ def regressor_into(terms, ref_rate, ref_accel, regressor_out):
     jac_inv = np.empty((3, 3))
     if inverse3_into(jac, jac_inv) == 0.0:
         return False
-    pose_ref_rate = jac_inv @ ref_rate
-    pose_ref_accel = jac_inv @ (ref_accel - jac_rate @ pose_ref_rate)
+    pose_ref_rate = mat_vec(jac_inv, ref_rate)
+    pose_ref_accel = mat_vec(jac_inv, ref_accel - mat_vec(jac_rate, pose_ref_rate))
     generalized = np.empty(3)
     for k in range(N_INERTIAL):
         for r in range(3):
@@ -299,7 +421,7 @@ def prediction_regressors_into(terms, pose_rate, momentum_out, transpose_out, fr
     jac_inv = np.empty((3, 3))
     if inverse3_into(jac, jac_inv) == 0.0:
         return False
-    joint_rate = jac @ pose_rate
+    joint_rate = mat_vec(jac, pose_rate)
     # J^-T M^k X_dot and J^-T (N^k^T X_dot - J_dot^T J^-T M^k X_dot).
     generalized = np.empty(3)
     coriolis_part = np.empty(3)
@@ -309,13 +431,13 @@ def prediction_regressors_into(terms, pose_rate, momentum_out, transpose_out, fr
             for c in range(3):
                 total += mk[k, r, c] * pose_rate[c]
             generalized[r] = total
-        joint_momentum = jac_inv.T @ generalized
+        joint_momentum = mat_t_vec(jac_inv, generalized)
         for r in range(3):
             total = 0.0
             for c in range(3):
                 total += nk[k, c, r] * pose_rate[c] - jac_rate[c, r] * joint_momentum[c]
             coriolis_part[r] = total
-        joint_coriolis = jac_inv.T @ coriolis_part
+        joint_coriolis = mat_t_vec(jac_inv, coriolis_part)
         for leg in range(3):
             momentum_out[leg, k] = joint_momentum[leg]
             transpose_out[leg, k] = joint_coriolis[leg]
@@ -333,7 +455,7 @@ def kinetic_energy(terms, theta, pose_rate):
     mk = terms.mass_basis
     mass = np.empty((3, 3))
     combine_basis_into(theta, mk, mass)
-    return 0.5 * (pose_rate @ (mass @ pose_rate))
+    return 0.5 * np.sum(pose_rate * mat_vec(mass, pose_rate))
 
 
 @jit

@@ -16,7 +16,6 @@ import numpy as np
 from prr_experiments._jit import jit
 from prr_experiments.control.records import ControlSignals, ControlStatus, ReferenceSample
 from prr_experiments.control.step import controller_step
-from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.robot.kinematics import (
     STATUS_OK,
     inverse_kinematics_into,
@@ -24,9 +23,11 @@ from prr_experiments.robot.kinematics import (
     leg_terms_into,
     platform_conditioning,
 )
+from prr_experiments.robot.linalg import mat_vec
 from prr_experiments.sim.plant import (
     command_motors,
     friction_into,
+    new_plant_work,
     rk4_period_into,
 )
 from prr_experiments.sim.records import LoopOutcome, PlantDetail, RunStatus, VelocitySource
@@ -102,7 +103,7 @@ def joint_state_into(geometry, plant_state, out):
     inverse_kinematics_into(geometry, plant_state[:3], q_true)
     jac = np.empty((3, 3))
     jacobian_into(geometry, plant_state[:3], q_true, jac)
-    out[3:6] = jac @ plant_state[3:6]
+    out[3:6] = mat_vec(jac, plant_state[3:6])
 
 
 @jit
@@ -208,7 +209,7 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
     period = params.period
     plant_state = initial_state.copy()
     joint_state = np.empty(6)
-    terms = new_state_terms()
+    work = new_plant_work()
     motor = np.zeros(3)  # the motors' slider force now (at rest before the first sample)
     target = np.empty(3)
     for k in range(n):
@@ -230,7 +231,7 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
             plant_state,
             period,
             substeps,
-            terms,
+            work,
         )
         if kinematic != STATUS_OK:
             return LoopOutcome(

@@ -16,9 +16,9 @@ import math
 import numpy as np
 
 from prr_experiments._jit import jit
-from prr_experiments.robot.dynamics import net_platform_acceleration_into, state_terms_into
-from prr_experiments.robot.kinematics import STATUS_GUIDE_SINGULAR, STATUS_OK
-from prr_experiments.sim.records import FrictionLaw
+from prr_experiments.robot.dynamics import mass_and_bias_into
+from prr_experiments.robot.kinematics import STATUS_GUIDE_SINGULAR, STATUS_OK, inverse3_into
+from prr_experiments.sim.records import FrictionLaw, PlantWork
 
 #: Size of the plant's integration state (X, X_dot, z).
 STATE_SIZE = 9
@@ -73,74 +73,92 @@ def motor_force_into(actuator, start, target, offset, out):
 
 
 @jit
-def rates_at_into(plant, theta, state, start, target, offset, k, terms, scratch, net, out):
+def new_plant_work():
+    """Fresh :class:`~prr_experiments.sim.records.PlantWork` arrays."""
+    return PlantWork(
+        np.empty((3, 3)),
+        np.empty((3, 3)),
+        np.empty((3, 3)),
+        np.empty(3),
+        np.empty(3),
+        np.empty((5, STATE_SIZE)),
+    )
+
+
+@jit
+def rates_at_into(plant, theta, state, start, target, offset, k, work, out):
     """``d/dt (X, X_dot, z)`` of the true plant ``offset`` seconds into the period from sample
     ``k``: the motors responding from ``start`` toward ``target`` (slider forces, N), friction,
-    and the disturbance of period ``k``. ``scratch`` (4, 3, 3) and ``net`` (3,) are work
-    arrays (this runs at every RK4 stage, so it makes no array of its own). Returns a
+    and the disturbance of period ``k``; ``M X_ddot = J_P^T F_net + w - N X_dot`` with
+    ``F_net = F_motor - F_friction + F_disturbance`` on each slider and ``w`` the platform
+    wrench. ``work`` (:func:`new_plant_work`) holds the intermediate arrays. Returns a
     kinematics status (``STATUS_OK`` on success)."""
-    pose_rate = state[3:6]
-    status, _, _ = state_terms_into(plant.geometry, state[0:3], pose_rate, terms)
+    status = mass_and_bias_into(
+        plant.geometry, theta, state, state[3:6], work.jacobian, work.mass, work.bias
+    )
     if status != STATUS_OK:
         return status
-    jac = terms.jacobian
+    jac = work.jacobian
+    xd, yd, phid = state[3], state[4], state[5]
     lag = plant.actuator.lag_rate
     decay = math.exp(-lag * offset) if lag > 0.0 else 0.0
+    slider_force = plant.disturbance.slider_force
+    wrench = plant.disturbance.platform_wrench
+    rhs = work.rhs
+    rhs[0] = wrench[k, 0] - work.bias[0]
+    rhs[1] = wrench[k, 1] - work.bias[1]
+    rhs[2] = wrench[k, 2] - work.bias[2]
     for leg in range(3):
-        v = jac[leg, 0] * pose_rate[0] + jac[leg, 1] * pose_rate[1] + jac[leg, 2] * pose_rate[2]
+        v = jac[leg, 0] * xd + jac[leg, 1] * yd + jac[leg, 2] * phid
         friction, bristle_rate = leg_friction(plant.friction, leg, v, state[6 + leg])
         out[6 + leg] = bristle_rate
         motor = target[leg] if lag <= 0.0 else target[leg] + (start[leg] - target[leg]) * decay
-        net[leg] = motor - friction + plant.disturbance.slider_force[k, leg]
-    if not net_platform_acceleration_into(
-        terms, theta, pose_rate, net, plant.disturbance.platform_wrench[k], out[3:6], scratch
-    ):
+        net = motor - friction + slider_force[k, leg]
+        rhs[0] += jac[leg, 0] * net
+        rhs[1] += jac[leg, 1] * net
+        rhs[2] += jac[leg, 2] * net
+    inverse = work.mass_inverse
+    if inverse3_into(work.mass, inverse) == 0.0:
         return STATUS_GUIDE_SINGULAR
-    out[0] = pose_rate[0]
-    out[1] = pose_rate[1]
-    out[2] = pose_rate[2]
+    for r in range(3):
+        out[3 + r] = inverse[r, 0] * rhs[0] + inverse[r, 1] * rhs[1] + inverse[r, 2] * rhs[2]
+    out[0] = xd
+    out[1] = yd
+    out[2] = phid
     return STATUS_OK
 
 
 @jit
-def rk4_period_into(plant, theta, k, start, target, state, period, substeps, terms):
-    """Advance ``state`` (9,) over the period from sample ``k`` by fixed-step RK4, the motors
-    responding from ``start`` toward ``target`` (slider forces, N).
+def rk4_period_into(plant, theta, k, start, target, state, period, substeps, work):
+    """Advance ``state`` (9,) over the period from sample ``k`` by ``substeps`` fixed RK4
+    steps, the motors responding from ``start`` toward ``target`` (slider forces, N).
 
     Returns ``STATUS_OK`` or the kinematics status of a stage that left the reachable set.
     """
     h = period / substeps
-    scratch = np.empty((4, 3, 3))
-    net = np.empty(3)
-    k1 = np.empty(STATE_SIZE)
-    k2 = np.empty(STATE_SIZE)
-    k3 = np.empty(STATE_SIZE)
-    k4 = np.empty(STATE_SIZE)
-    stage = np.empty(STATE_SIZE)
+    k1 = work.stages[0]
+    k2 = work.stages[1]
+    k3 = work.stages[2]
+    k4 = work.stages[3]
+    stage = work.stages[4]
     for step in range(substeps):
         t0 = step * h
-        status = rates_at_into(plant, theta, state, start, target, t0, k, terms, scratch, net, k1)
+        status = rates_at_into(plant, theta, state, start, target, t0, k, work, k1)
         if status != STATUS_OK:
             return status
         for j in range(STATE_SIZE):
             stage[j] = state[j] + 0.5 * h * k1[j]
-        status = rates_at_into(
-            plant, theta, stage, start, target, t0 + 0.5 * h, k, terms, scratch, net, k2
-        )
+        status = rates_at_into(plant, theta, stage, start, target, t0 + 0.5 * h, k, work, k2)
         if status != STATUS_OK:
             return status
         for j in range(STATE_SIZE):
             stage[j] = state[j] + 0.5 * h * k2[j]
-        status = rates_at_into(
-            plant, theta, stage, start, target, t0 + 0.5 * h, k, terms, scratch, net, k3
-        )
+        status = rates_at_into(plant, theta, stage, start, target, t0 + 0.5 * h, k, work, k3)
         if status != STATUS_OK:
             return status
         for j in range(STATE_SIZE):
             stage[j] = state[j] + h * k3[j]
-        status = rates_at_into(
-            plant, theta, stage, start, target, t0 + h, k, terms, scratch, net, k4
-        )
+        status = rates_at_into(plant, theta, stage, start, target, t0 + h, k, work, k4)
         if status != STATUS_OK:
             return status
         for j in range(STATE_SIZE):

@@ -20,10 +20,15 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from prr_experiments.control.records import ControlStatus
-from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.robot.kinematics import STATUS_OK
 from prr_experiments.sim.loop import control_sample, joint_state_into, theta_at
-from prr_experiments.sim.plant import STATE_SIZE, command_motors, rates_at_into, rk4_period_into
+from prr_experiments.sim.plant import (
+    STATE_SIZE,
+    command_motors,
+    new_plant_work,
+    rates_at_into,
+    rk4_period_into,
+)
 from prr_experiments.sim.records import LoopOutcome, PlantDetail, PlantModel, RunStatus
 
 
@@ -49,7 +54,7 @@ class ModelPlant:
         self.model, self.period, self.substeps = model, period, substeps
         self.state = np.zeros(STATE_SIZE)
         self.state[: len(initial_state)] = initial_state
-        self._terms = new_state_terms()
+        self._work = new_plant_work()
         self._joints = np.empty(6)
 
     def platform_state(self) -> np.ndarray:
@@ -69,7 +74,7 @@ class ModelPlant:
             self.state,
             self.period,
             self.substeps,
-            self._terms,
+            self._work,
         )
         return status == STATUS_OK
 
@@ -84,8 +89,6 @@ class ScipyPlant(ModelPlant):
     def __init__(self, model: PlantModel, initial_state, period: float, rtol: float, atol: float):
         super().__init__(model, initial_state, period, 1)
         self.rtol, self.atol = rtol, atol
-        self._scratch = np.empty((4, 3, 3))
-        self._net = np.empty(3)
         self._derivative = np.empty(STATE_SIZE)
 
     def advance(self, k: int, start: np.ndarray, target: np.ndarray) -> bool:
@@ -102,9 +105,7 @@ class ScipyPlant(ModelPlant):
                 target,
                 float(t),
                 k,
-                self._terms,
-                self._scratch,
-                self._net,
+                self._work,
                 self._derivative,
             )
             if code != STATUS_OK:

@@ -153,6 +153,18 @@ class RunLog(NamedTuple):
     signals: ControlSignals  # each (n, 3)
 
 
+class PlantWork(NamedTuple):
+    """Work arrays of the plant's right-hand side and of one RK4 period (made once per run,
+    so the integrator allocates nothing per stage)."""
+
+    jacobian: np.ndarray  # (3, 3) J_P at the stage
+    mass: np.ndarray  # (3, 3) M(X)
+    mass_inverse: np.ndarray  # (3, 3)
+    bias: np.ndarray  # (3,) N(X, X_dot) X_dot
+    rhs: np.ndarray  # (3,) J_P^T F_net + w - n
+    stages: np.ndarray  # (5, 9) k1..k4 and the stage state of RK4
+
+
 class LoopOutcome(NamedTuple):
     """How the loop ended: ``samples`` rows of the log are complete."""
 

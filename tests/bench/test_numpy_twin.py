@@ -15,7 +15,7 @@ from prr_experiments.sim import (
     sample_times,
     simulate,
 )
-from prr_experiments.sim.plant import STATE_SIZE, rates_at_into
+from prr_experiments.sim.plant import STATE_SIZE, new_plant_work, rates_at_into
 from prr_experiments.sim.records import PayloadSchedule
 from prr_experiments.sim.setup import plant_model
 from tests.conftest import pose_rates, workspace_poses
@@ -45,10 +45,7 @@ def test_plant_derivative_agrees(robot, pose, pose_rate):
     plant = plant_model(robot, SimSettings(), PayloadSchedule(theta, theta, 0))
     padded, rates = np.zeros(STATE_SIZE), np.empty(STATE_SIZE)
     padded[:6] = state
-    status = rates_at_into(
-        plant, theta, padded, force, force, 0.0, 0, new_state_terms(), np.empty((4, 3, 3)),
-        np.empty(3), rates,
-    )  # fmt: skip
+    status = rates_at_into(plant, theta, padded, force, force, 0.0, 0, new_plant_work(), rates)
     assert status == 0 and np.all(rates[6:] == 0.0)
     np.testing.assert_allclose(reference, rates[:6], rtol=1e-10, atol=1e-9)
 

@@ -3,6 +3,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from prr_experiments.robot import PRRRobot, RobotParameters
+from prr_experiments.robot.dynamics import mass_and_bias_into, new_state_terms, state_terms_into
 from tests.conftest import pose_rates, workspace_poses
 from tests.robot.independent_geometry import body_positions
 
@@ -179,3 +180,24 @@ def test_friction_dissipates_energy():
     pose_rate = np.array([0.5, -0.3, 10.0])
     state = _rk4_free_motion(robot, pose, pose_rate, dt=1e-5, steps=500)
     assert robot.kinetic_energy(state[:3], state[3:]) < robot.kinetic_energy(pose, pose_rate)
+
+
+@settings(max_examples=40, deadline=None)
+@given(pose=workspace_poses(), pose_rate=pose_rates(), seed=st.integers(0, 2**32 - 1))
+def test_fused_plant_terms_equal_the_inertia_basis(robot, pose, pose_rate, seed):
+    """The plant's one-pass ``M`` and ``N X_dot`` are the basis sums contracted with theta."""
+    theta = robot.theta * np.random.default_rng(seed).uniform(0.5, 2.0, size=6)
+    terms = new_state_terms()
+    status, _, _ = state_terms_into(robot.geometry_record, pose, pose_rate, terms)
+    assert status == 0
+    mass_reference = np.tensordot(theta[:5], terms.mass_basis, axes=1)
+    bias_reference = np.tensordot(theta[:5], terms.bias_basis, axes=1) @ pose_rate
+    jac, mass, bias = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
+    assert mass_and_bias_into(robot.geometry_record, theta, pose, pose_rate, jac, mass, bias) == 0
+    np.testing.assert_allclose(jac, terms.jacobian, rtol=1e-13, atol=1e-12)
+    scale = np.abs(mass_reference).max()
+    np.testing.assert_allclose(mass, mass_reference, rtol=1e-12, atol=1e-13 * scale)
+    bias_scale = np.abs(np.tensordot(theta[:5], np.abs(terms.bias_basis), axes=1)).max()
+    np.testing.assert_allclose(
+        bias, bias_reference, rtol=1e-11, atol=1e-12 * bias_scale * np.abs(pose_rate).max()
+    )
