@@ -288,7 +288,10 @@ def build_sim(cfg: DictConfig) -> SimSettings:
             control_rate=number(
                 "sim.control_rate", cfg.control_rate, 10.0, 1e6, low_open=True, unit="Hz"
             ),
-            substeps=integer("sim.substeps", cfg.substeps, 1, 1000),
+            max_step=number("sim.max_step", cfg.max_step, 1e-8, 1e-2, low_open=True, unit="s"),
+            substeps=None
+            if cfg.substeps is None
+            else integer("sim.substeps", cfg.substeps, 1, 1000),
             integrator=choice("sim.integrator", cfg.integrator, INTEGRATORS),
             settle_time=number("sim.settle_time", cfg.settle_time, 0.0, 1e4, unit="s"),
             duration=None
@@ -622,6 +625,10 @@ CONDITIONAL_KEYS = {
     "sim.rtol": (lambda c: c.sim.integrator == "scipy", "sim.integrator = 'scipy'"),
     "sim.atol": (lambda c: c.sim.integrator == "scipy", "sim.integrator = 'scipy'"),
     "sim.substeps": (
+        lambda c: c.sim.integrator == "rk4" and c.sim.plant == "model",
+        "sim.integrator = 'rk4' and sim.plant = 'model'",
+    ),
+    "sim.max_step": (
         lambda c: c.sim.integrator == "rk4" and c.sim.plant == "model",
         "sim.integrator = 'rk4' and sim.plant = 'model'",
     ),

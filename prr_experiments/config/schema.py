@@ -409,7 +409,8 @@ class SimConfig:
 
     name: str = "default"
     control_rate: float = _SIM["control_rate"]  # Hz
-    substeps: int = _SIM["substeps"]  # RK4 steps per control period
+    max_step: float = _SIM["max_step"]  # s, largest RK4 step; substeps derived from it
+    substeps: int | None = _SIM["substeps"]  # RK4 steps per period; null: derived
     integrator: str = _SIM["integrator"]  # rk4 | scipy (adaptive reference, slow)
     settle_time: float = _SIM["settle_time"]  # s after the trajectory's end
     duration: float | None = _SIM["duration"]  # s; overrides trajectory end + settle_time

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 INTEGRATORS = ("rk4", "scipy")
 PLANTS = ("model", "mujoco")
 VELOCITY_SOURCES = ("exact", "difference", "filtered_difference")
+#: Default largest RK4 step of the smooth plant (s); see :mod:`prr_experiments.sim.stepping`.
+MAX_STEP = 1e-4
 
 
 def _check(name: str, value: float, low: float, high: float, inclusive_low: bool = False) -> None:
@@ -92,8 +94,11 @@ class SimSettings:
     ----------
     control_rate : float
         Controller sampling rate (Hz); torques are held between samples.
-    substeps : int
-        Fixed RK4 steps per control period.
+    max_step : float
+        Largest fixed RK4 step (s) of the smooth plant; the steps per control period are
+        derived from it and from the friction law (:mod:`prr_experiments.sim.stepping`).
+    substeps : int, optional
+        Fixed RK4 steps per control period, overriding the derived number.
     integrator : {"rk4", "scipy"}
         ``rk4``: the compiled fixed-step loop; ``scipy``: an adaptive ``solve_ivp`` (DOP853)
         across each period, as a reference (slow).
@@ -115,7 +120,8 @@ class SimSettings:
     """
 
     control_rate: float = 10_000.0
-    substeps: int = 10
+    max_step: float = MAX_STEP
+    substeps: int | None = None
     integrator: str = "rk4"
     settle_time: float = 0.010
     duration: float | None = None
@@ -134,10 +140,14 @@ class SimSettings:
                 f"sim.replicates = {self.replicates!r} is not allowed: an integer in [1, 10000]"
             )
         _check("sim.control_rate", self.control_rate, 10.0, 1e6)
-        if int(self.substeps) != self.substeps or not 1 <= self.substeps <= 1000:
+        if self.substeps is not None and (
+            int(self.substeps) != self.substeps or not 1 <= self.substeps <= 1000
+        ):
             raise ValueError(
-                f"sim.substeps = {self.substeps!r} is not allowed: an integer in [1, 1000]"
+                f"sim.substeps = {self.substeps!r} is not allowed: an integer in [1, 1000] or "
+                "null (derived from sim.max_step)"
             )
+        _check("sim.max_step", self.max_step, 1e-8, 1e-2)
         if self.integrator not in INTEGRATORS:
             raise ValueError(
                 f"sim.integrator = {self.integrator!r} is not allowed; allowed: {list(INTEGRATORS)}"

@@ -38,6 +38,7 @@ from prr_experiments.sim.records import (
     VelocitySource,
 )
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
+from prr_experiments.sim.stepping import peak_slider_speed, step_limit, substeps_for
 from prr_experiments.trajectories import TrajectoryError
 
 DETAIL_TEXT = {
@@ -206,6 +207,9 @@ class RunSetup:
     replicates : tuple of Replicate
         ``settings.replicates`` of them; ``plant``, ``sensor``, ``params`` above are replicate
         0's.
+    substeps : int
+        RK4 steps per control period: ``settings.substeps``, or derived from
+        ``settings.max_step`` and the friction law (:mod:`prr_experiments.sim.stepping`).
     """
 
     robot: PRRRobot
@@ -221,6 +225,7 @@ class RunSetup:
     initial_state: np.ndarray
     effects: PlantEffects
     replicates: tuple = ()
+    substeps: int = 1
 
     @property
     def theta_true(self) -> np.ndarray:
@@ -341,6 +346,14 @@ def prepare_run(
             )
         )
     first = replicates[0]
+    substeps = settings.substeps
+    if substeps is None:
+        speed = peak_slider_speed(
+            robot.geometry_record,
+            np.ascontiguousarray(reference_array[:, 0:3]),
+            np.ascontiguousarray(reference_array[:, 3:6]),
+        )
+        substeps = substeps_for(period, step_limit(settings.max_step, first.plant.friction, speed))
     references = References(
         np.ascontiguousarray(reference_array[:, 0:3]),
         np.ascontiguousarray(reference_array[:, 3:6]),
@@ -360,4 +373,5 @@ def prepare_run(
         initial_state=initial_state,
         effects=effects,
         replicates=tuple(replicates),
+        substeps=int(substeps),
     )

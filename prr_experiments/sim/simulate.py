@@ -75,7 +75,7 @@ def make_plant(setup: RunSetup, replicate: Replicate | None = None):
         return MujocoPlant(setup.robot, model, setup.initial_state, period)
     if settings.integrator == "scipy":
         return ScipyPlant(model, setup.initial_state, period, settings.rtol, settings.atol)
-    return ModelPlant(model, setup.initial_state, period, settings.substeps)
+    return ModelPlant(model, setup.initial_state, period, setup.substeps)
 
 
 def _compiled(setup: RunSetup) -> bool:
@@ -84,11 +84,10 @@ def _compiled(setup: RunSetup) -> bool:
 
 def _metadata(setup: RunSetup) -> dict:
     settings = setup.settings
-    return {"integrator": settings.integrator, "substeps": settings.substeps, "plant": "model"}
+    return {"integrator": settings.integrator, "substeps": setup.substeps, "plant": "model"}
 
 
 def _run_one(setup: RunSetup, replicate: Replicate) -> SimulationResult:
-    settings = setup.settings
     state = replicate.controller.initial_state(setup.references.pose[0])
     log = new_run_log(setup.times.size, replicate.params.theta_nominal.size)
     metadata = _metadata(setup)
@@ -100,7 +99,7 @@ def _run_one(setup: RunSetup, replicate: Replicate) -> SimulationResult:
             state,
             setup.references,
             setup.initial_state,
-            settings.substeps,
+            setup.substeps,
             log,
         )
     else:
@@ -133,7 +132,7 @@ def execute_replicates(setup: RunSetup) -> list[SimulationResult]:
         logs.append(new_run_log(setup.times.size, replicate.params.theta_nominal.size))
     outcomes = loop.run_replicates(
         plants, sensors, params, states, setup.references, setup.initial_state,
-        setup.settings.substeps, logs,
+        setup.substeps, logs,
     )  # fmt: skip
     return [
         assemble_result(setup, LoopOutcome(*row), log, _metadata(setup), replicate)

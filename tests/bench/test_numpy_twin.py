@@ -83,5 +83,6 @@ def test_closed_loop_agrees(robot):
     controller = as_controller(robot, references=REFERENCES)
     theta = robot.parameters.with_payload(0.5).theta()
     result = simulate(robot, controller, tr.paper(), payload=PayloadSettings(mass=0.5))
-    torques = numpy_closed_loop(robot, controller.params, theta, REFERENCES, substeps=10)
+    assert result.metadata["substeps"] == 1  # the ideal plant at 10 kHz (sim/stepping.py)
+    torques = numpy_closed_loop(robot, controller.params, theta, REFERENCES, substeps=1)
     np.testing.assert_allclose(torques, result.torque, rtol=1e-7, atol=1e-8)

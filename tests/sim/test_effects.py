@@ -168,7 +168,7 @@ EVERYTHING = PlantEffects(
     ids=["lugre+noise+lag", "stribeck+platform step"],
 )
 def test_rk4_plant_agrees_with_dop853_with_every_effect_on(robot, effects):
-    """The compiled plant at the default step (RK4, 10 substeps per 10 kHz period) against the
+    """The compiled plant at the default step (RK4, steps derived from sim.max_step) against the
     adaptive DOP853 reference, same held forces: pose within 1e-8 m over the paper's move."""
     settings = SimSettings(settle_time=0.005)
     reference = simulate(
