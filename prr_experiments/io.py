@@ -49,8 +49,15 @@ def write_json(path: Path, data: dict) -> Path:
     return write_atomic(path, lambda temporary: temporary.write_text(text))
 
 
-def write_parquet(path: Path, frame) -> Path:
-    return write_atomic(path, lambda temporary: frame.to_parquet(temporary, index=False))
+def write_parquet(path: Path, table) -> Path:
+    """Atomic parquet of a :class:`pandas.DataFrame` (without its index) or a
+    :class:`pyarrow.Table`."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    if isinstance(table, pa.Table):
+        return write_atomic(path, lambda temporary: pq.write_table(table, temporary))
+    return write_atomic(path, lambda temporary: table.to_parquet(temporary, index=False))
 
 
 def write_figure(path: Path, figure) -> Path:

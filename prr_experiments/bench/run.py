@@ -32,6 +32,12 @@ import numpy as np
 from prr_experiments import trajectories as tr
 from prr_experiments._jit import jit
 from prr_experiments.bench.numpy_twin import NumpyController, NumpyModel, numpy_closed_loop
+from prr_experiments.bench.sweeps import (
+    STAND_IN_STUDY,
+    bench_compose,
+    bench_job_overhead,
+    bench_study,
+)
 from prr_experiments.control import as_controller
 from prr_experiments.control.records import ReferenceSample, new_signals
 from prr_experiments.control.step import controller_step
@@ -43,15 +49,23 @@ from prr_experiments.sim.effects import (
     FrictionSettings,
     PlantEffects,
 )
+from prr_experiments.sim.loop import run_closed_loop
 from prr_experiments.sim.plant import STATE_SIZE, new_plant_work, rates_at_into
-from prr_experiments.sim.records import PayloadSchedule, References
-from prr_experiments.sim.setup import plant_model, reference_samples, sample_times
+from prr_experiments.sim.records import PayloadSchedule, References, new_run_log
+from prr_experiments.sim.setup import plant_model, prepare_run, reference_samples, sample_times
 
+#: The grid ``--study`` times (the stand-in until the held-out robustness grid exists).
+STUDY_GRID = STAND_IN_STUDY
+
+#: Issue 14's targets (us, ms, s; the ratio one is against MuJoCo's mj_step, same process).
 TARGETS = {
-    "plant_derivative_us": 1.0,
-    "controller_step_us": 10.0,
-    "paper_run_ms": 20.0,
-    "sweep_100_s": 60.0,
+    "plant_derivative_us": 0.4,
+    "controller_step_us": 5.0,
+    "paper_run_ms": 4.0,
+    "control_period_us": 10.0,
+    "control_period_over_mujoco_step": 0.7,
+    "sweep_job_overhead_ms": 50.0,
+    "study_efficiency": 0.75,
 }
 
 
@@ -159,15 +173,8 @@ def bench_controller(robot, trajectory, controller_factory) -> dict:
     return {"controller_step_us": compiled * 1e6, "controller_step_numpy_us": reference * 1e6}
 
 
-def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
-    simulate(robot, controller_factory(), trajectory)
-    steady = _best(lambda: simulate(robot, controller_factory(), trajectory), repeat=10)
-    controller = controller_factory()
-    theta = robot.theta
-    reference = _best(
-        lambda: numpy_closed_loop(robot, controller.params, theta, references, 10), repeat=2
-    )
-    # Every real-world effect on at once (SPEC 13): its cost per control period.
+def _every_effect():
+    """Every real-world effect on at once (SPEC 13), with realistic sensing."""
     effects = PlantEffects(
         friction=FrictionSettings(law="lugre"),
         disturbance=DisturbanceSettings(kind="white_noise", magnitude=20.0),
@@ -176,11 +183,85 @@ def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
             torque_noise=0.01,
         ),
     )  # fmt: skip
-    noisy = SimSettings(
+    settings = SimSettings(
         sensor=SensorSettings(
             position_noise=1e-6, encoder_counts=4096, velocity="filtered_difference"
         )
     )
+    return settings, effects
+
+
+def _loop_only(setup) -> float:
+    """Wall time (s) of the compiled closed loop alone on a prepared run (fresh state and log
+    each time; no Python setup or result assembly)."""
+    replicate = setup.replicates[0]
+
+    def run():
+        state = replicate.controller.initial_state(setup.references.pose[0])
+        log = new_run_log(setup.times.size, replicate.params.theta_nominal.size)
+        start = time.perf_counter()
+        run_closed_loop(
+            replicate.plant, replicate.sensor, replicate.params, state, setup.references,
+            setup.initial_state, setup.substeps, log,
+        )  # fmt: skip
+        return time.perf_counter() - start
+
+    run()
+    return min(run() for _ in range(20))
+
+
+def bench_control_period(robot, trajectory, controller_factory) -> dict:
+    """One whole control period of the compiled loop (A-S + composite estimator + FK + plant
+    integration + checks + log, 10 kHz), effects off and every effect on."""
+    ideal = prepare_run(robot, controller_factory(), trajectory, SimSettings())
+    settings, effects = _every_effect()
+    real = prepare_run(robot, controller_factory(), trajectory, settings, effects=effects)
+    return {
+        "control_period_us": _loop_only(ideal) / ideal.times.size * 1e6,
+        "control_period_substeps": ideal.substeps,
+        "control_period_effects_us": _loop_only(real) / real.times.size * 1e6,
+        "control_period_effects_substeps": real.substeps,
+    }
+
+
+def bench_mujoco_step(robot, trajectory, controller_factory) -> dict:
+    """MuJoCo's ``mj_step`` alone (RK4, one step per 10 kHz period) on the project's MJCF of
+    the same robot, from the paper move's first state with held slider forces."""
+    try:
+        import mujoco
+
+        from prr_experiments.mujoco.plant import MujocoPlant
+    except ImportError:
+        return {}
+    setup = prepare_run(robot, controller_factory(), trajectory, SimSettings())
+    plant = MujocoPlant(robot, setup.plant, setup.initial_state, setup.settings.control_period)
+    model, data = plant.model, plant.data
+    initial = (data.qpos.copy(), data.qvel.copy())
+    steps = 2_000
+
+    def run():
+        data.qpos[:], data.qvel[:] = initial
+        data.qfrc_applied[:] = 0.0
+        data.qfrc_applied[plant.slider_dof] = (50.0, -30.0, 20.0)
+        step = mujoco.mj_step
+        start = time.perf_counter()
+        for _ in range(steps):
+            step(model, data)
+        return time.perf_counter() - start
+
+    run()
+    return {"mujoco_step_us": min(run() for _ in range(5)) / steps * 1e6}
+
+
+def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
+    simulate(robot, controller_factory(), trajectory)
+    steady = _best(lambda: simulate(robot, controller_factory(), trajectory), repeat=10)
+    controller = controller_factory()
+    theta = robot.theta
+    reference = _best(
+        lambda: numpy_closed_loop(robot, controller.params, theta, references, 1), repeat=2
+    )
+    noisy, effects = _every_effect()
     simulate(robot, controller_factory(), trajectory, noisy, effects=effects)
     with_effects = _best(
         lambda: simulate(robot, controller_factory(), trajectory, noisy, effects=effects), repeat=10
@@ -264,43 +345,57 @@ def bench_sweep(runs: int, paper_numpy_ms: float) -> dict:
     }
 
 
+def _target_rows(numbers: dict) -> list[str]:
+    """Each measured figure beside its target, with a verdict."""
+    if "mujoco_step_us" in numbers:
+        numbers["control_period_over_mujoco_step"] = (
+            numbers["control_period_us"] / numbers["mujoco_step_us"]
+        )
+    lines = [f"{'target check':34s}{'measured':>12s}{'target':>12s}"]
+    higher_is_better = {"study_efficiency"}
+    for key, target in TARGETS.items():
+        if key not in numbers:
+            continue
+        value = numbers[key]
+        met = value >= target if key in higher_is_better else value <= target
+        sign = ">=" if key in higher_is_better else "<="
+        lines.append(
+            f"  {key:32s}{value:12.3f}{sign:>6s}{target:6g}  {'met' if met else 'NOT met'}"
+        )
+    return lines
+
+
 def report(numbers: dict) -> str:
     rows = [
-        (
-            "plant derivative (us)",
-            "plant_derivative_us",
-            "plant_derivative_numpy_us",
-            TARGETS["plant_derivative_us"],
-        ),
-        (
-            "controller step (us)",
-            "controller_step_us",
-            "controller_step_numpy_us",
-            TARGETS["controller_step_us"],
-        ),
-        ("paper run, steady (ms)", "paper_run_ms", "paper_run_numpy_ms", TARGETS["paper_run_ms"]),
+        ("plant derivative (us)", "plant_derivative_us", "plant_derivative_numpy_us"),
+        ("controller step (us)", "controller_step_us", "controller_step_numpy_us"),
+        ("paper run, steady (ms)", "paper_run_ms", "paper_run_numpy_ms"),
     ]
-    lines = [f"{'':34s}{'compiled':>12s}{'numpy':>12s}{'ratio':>10s}{'target':>10s}"]
-    for label, ours, reference, target in rows:
+    lines = [f"{'':34s}{'compiled':>12s}{'numpy':>12s}{'ratio':>10s}"]
+    for label, ours, reference in rows:
         ratio = numbers[reference] / numbers[ours]
-        lines.append(
-            f"{label:34s}{numbers[ours]:12.3f}{numbers[reference]:12.1f}{ratio:9.0f}x{target:10g}"
-        )
+        lines.append(f"{label:34s}{numbers[ours]:12.3f}{numbers[reference]:12.1f}{ratio:9.0f}x")
     python_call = numbers["plant_derivative_python_call_us"]
     lines.append(f"{'  one plant call from Python (us)':34s}{python_call:12.3f}")
     lines.append(f"{'  paper run / real time':34s}{numbers['paper_run_ms'] / 30.0:12.3f}")
     lines.append(
-        f"{'  per control period, our plant (us)':34s}{numbers['period_model_us']:12.1f}"
-        "   (controller + 10 RK4 substeps)"
+        f"{'control period, compiled loop (us)':34s}{numbers['control_period_us']:12.2f}"
+        f"   (A-S + composite estimator + FK + {numbers['control_period_substeps']} RK4 step(s)"
+        " + checks + log)"
     )
-    if "period_model_effects_us" in numbers:
+    lines.append(
+        f"{'  ... with every effect on (us)':34s}{numbers['control_period_effects_us']:12.2f}"
+        f"   ({numbers['control_period_effects_substeps']} RK4 steps: LuGre, noise disturbance,"
+        " lag, delay, gain errors, torque and sensor noise)"
+    )
+    if "mujoco_step_us" in numbers:
         lines.append(
-            f"{'  ... with every effect on (us)':34s}{numbers['period_model_effects_us']:12.1f}"
-            "   (LuGre, noise disturbance, lag, delay, gain errors, torque and sensor noise)"
+            f"{'MuJoCo mj_step alone (us)':34s}{numbers['mujoco_step_us']:12.2f}"
+            "   (RK4, one step per period, called from Python)"
         )
     if "period_mujoco_us" in numbers:
         lines.append(
-            f"{'  per control period, MuJoCo (us)':34s}{numbers['period_mujoco_us']:12.1f}"
+            f"{'  per period, MuJoCo plant (us)':34s}{numbers['period_mujoco_us']:12.1f}"
             "   (controller + one MuJoCo RK4 step, Python loop)"
         )
     for label in ("compile", "cached"):
@@ -310,16 +405,33 @@ def report(numbers: dict) -> str:
                 f"{'first paper run, ' + label + ' (s)':34s}{numbers[key]:12.2f}"
                 f"{'':22s}  (imports {numbers[key.replace('_s', '_import_s')]:.2f} s)"
             )
+    if "hydra_compose_ms" in numbers:
+        lines.append(f"{'Hydra compose, one job (ms)':34s}{numbers['hydra_compose_ms']:12.1f}")
+    if "sweep_job_ms" in numbers:
+        lines.append(
+            f"{'serial sweep, per job (ms)':34s}{numbers['sweep_job_ms']:12.1f}"
+            f"   (simulation {numbers['sweep_job_simulation_ms']:.1f}, compose and the rest"
+            f" {numbers['sweep_job_overhead_ms']:.1f} beyond compose)"
+        )
     if "sweep_wall_s" in numbers:
         runs = numbers["sweep_runs"]
         ratio = numbers["sweep_numpy_estimate_s"] / numbers["sweep_wall_s"]
         lines.append(
             f"{f'{runs}-run sweep, joblib x2 (s)':34s}{numbers['sweep_wall_s']:12.1f}"
-            f"{numbers['sweep_numpy_estimate_s']:12.1f}{ratio:9.0f}x{TARGETS['sweep_100_s']:10g}"
+            f"{numbers['sweep_numpy_estimate_s']:12.1f}{ratio:9.0f}x"
         )
         lines.append(
             "  (numpy column of the sweep: runs x one numpy paper run / 2 cores, estimated)"
         )
+    if "study_s" in numbers:
+        lines.append(
+            f"{'study (s)':34s}{numbers['study_s']:12.1f}   ({numbers['study_runs']} jobs, "
+            f"{numbers['study_simulations']} simulations, {numbers['study_periods']} periods,"
+            f" {numbers['study_periods_per_s']:.0f} periods/s, efficiency"
+            f" {numbers['study_efficiency']:.2f})"
+        )
+    lines.append("")
+    lines.extend(_target_rows(numbers))
     return "\n".join(lines)
 
 
@@ -329,6 +441,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--sweep-runs", type=int, default=100)
     parser.add_argument("--no-sweep", action="store_true")
     parser.add_argument("--no-first-run", action="store_true")
+    parser.add_argument(
+        "--study",
+        action="store_true",
+        help="also time the study grid (the held-out robustness grid) through joblib",
+    )
     args = parser.parse_args(argv)
     robot, trajectory, references, controller_factory = _paper_setup()
     numbers = {
@@ -342,11 +459,17 @@ def main(argv: list[str] | None = None) -> None:
     }
     numbers.update(bench_plant(robot))
     numbers.update(bench_controller(robot, trajectory, controller_factory))
+    numbers.update(bench_control_period(robot, trajectory, controller_factory))
+    numbers.update(bench_mujoco_step(robot, trajectory, controller_factory))
     numbers.update(bench_paper_run(robot, trajectory, references, controller_factory))
+    numbers.update(bench_compose())
     if not args.no_first_run:
         numbers.update(bench_first_run())
     if not args.no_sweep:
+        numbers.update(bench_job_overhead(numbers["hydra_compose_ms"]))
         numbers.update(bench_sweep(args.sweep_runs, numbers["paper_run_numpy_ms"]))
+    if args.study:
+        numbers.update(bench_study(numbers["control_period_effects_us"], STUDY_GRID))
     print(report(numbers))
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(numbers, indent=2) + "\n")

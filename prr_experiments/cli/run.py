@@ -61,13 +61,14 @@ def write_run_outputs(
         write_parquet(run_dir / "replicates.parquet", pd.DataFrame(outcome.replicate_metrics))
     if cfg.output.timeseries:
         if outcome.replicates and cfg.output.all_replicates:
-            frame = pd.concat(
-                [r.to_dataframe().assign(replicate=i) for i, r in enumerate(outcome.replicates)],
-                ignore_index=True,
+            import pyarrow as pa
+
+            table = pa.concat_tables(
+                [r.to_arrow(replicate=i) for i, r in enumerate(outcome.replicates)]
             )
         else:
-            frame = result.to_dataframe()
-        write_parquet(run_dir / "timeseries.parquet", frame)
+            table = result.to_arrow()
+        write_parquet(run_dir / "timeseries.parquet", table)
     figures = cfg.output.figures if cfg.output.figures is not None else not multirun
     if figures and result.time.size > 1:
         import matplotlib.pyplot as plt

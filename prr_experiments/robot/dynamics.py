@@ -32,7 +32,7 @@ from prr_experiments.robot.kinematics import (
     inverse_kinematics_into,
     velocity_maps_into,
 )
-from prr_experiments.robot.linalg import mat_mat, mat_t_vec, mat_vec
+from prr_experiments.robot.linalg import mat_mat, mat_vec
 from prr_experiments.robot.records import N_INERTIAL, StateTerms
 
 #: Index of viscous friction ``f_v`` in ``theta``.
@@ -372,12 +372,30 @@ def regressor_into(terms, ref_rate, ref_accel, regressor_out):
     jac_rate = terms.jacobian_rate
     mk = terms.mass_basis
     nk = terms.bias_basis
+    work = np.empty((4, 3))
     jac_inv = np.empty((3, 3))
     if inverse3_into(jac, jac_inv) == 0.0:
         return False
-    pose_ref_rate = mat_vec(jac_inv, ref_rate)
-    pose_ref_accel = mat_vec(jac_inv, ref_accel - mat_vec(jac_rate, pose_ref_rate))
-    generalized = np.empty(3)
+    pose_ref_rate = work[0]
+    pose_ref_accel = work[1]
+    corrected = work[2]
+    generalized = work[3]
+    for r in range(3):
+        pose_ref_rate[r] = (
+            jac_inv[r, 0] * ref_rate[0] + jac_inv[r, 1] * ref_rate[1] + jac_inv[r, 2] * ref_rate[2]
+        )
+    for r in range(3):
+        corrected[r] = ref_accel[r] - (
+            jac_rate[r, 0] * pose_ref_rate[0]
+            + jac_rate[r, 1] * pose_ref_rate[1]
+            + jac_rate[r, 2] * pose_ref_rate[2]
+        )
+    for r in range(3):
+        pose_ref_accel[r] = (
+            jac_inv[r, 0] * corrected[0]
+            + jac_inv[r, 1] * corrected[1]
+            + jac_inv[r, 2] * corrected[2]
+        )
     for k in range(N_INERTIAL):
         for r in range(3):
             total = 0.0
@@ -418,34 +436,45 @@ def prediction_regressors_into(terms, pose_rate, momentum_out, transpose_out, fr
     jac_rate = terms.jacobian_rate
     mk = terms.mass_basis
     nk = terms.bias_basis
+    # One work array for J^-1 and the three 3-vectors of each column (no allocation per k).
+    work = np.empty((4, 3))
     jac_inv = np.empty((3, 3))
     if inverse3_into(jac, jac_inv) == 0.0:
         return False
-    joint_rate = mat_vec(jac, pose_rate)
+    generalized = work[0]
+    joint_momentum = work[1]
+    coriolis_part = work[2]
     # J^-T M^k X_dot and J^-T (N^k^T X_dot - J_dot^T J^-T M^k X_dot).
-    generalized = np.empty(3)
-    coriolis_part = np.empty(3)
     for k in range(N_INERTIAL):
         for r in range(3):
-            total = 0.0
-            for c in range(3):
-                total += mk[k, r, c] * pose_rate[c]
-            generalized[r] = total
-        joint_momentum = mat_t_vec(jac_inv, generalized)
+            generalized[r] = (
+                mk[k, r, 0] * pose_rate[0] + mk[k, r, 1] * pose_rate[1] + mk[k, r, 2] * pose_rate[2]
+            )
+        for leg in range(3):
+            joint_momentum[leg] = (
+                jac_inv[0, leg] * generalized[0]
+                + jac_inv[1, leg] * generalized[1]
+                + jac_inv[2, leg] * generalized[2]
+            )
         for r in range(3):
             total = 0.0
             for c in range(3):
                 total += nk[k, c, r] * pose_rate[c] - jac_rate[c, r] * joint_momentum[c]
             coriolis_part[r] = total
-        joint_coriolis = mat_t_vec(jac_inv, coriolis_part)
         for leg in range(3):
             momentum_out[leg, k] = joint_momentum[leg]
-            transpose_out[leg, k] = joint_coriolis[leg]
+            transpose_out[leg, k] = (
+                jac_inv[0, leg] * coriolis_part[0]
+                + jac_inv[1, leg] * coriolis_part[1]
+                + jac_inv[2, leg] * coriolis_part[2]
+            )
             friction_out[leg, k] = 0.0
     for leg in range(3):
         momentum_out[leg, FRICTION_INDEX] = 0.0
         transpose_out[leg, FRICTION_INDEX] = 0.0
-        friction_out[leg, FRICTION_INDEX] = joint_rate[leg]
+        friction_out[leg, FRICTION_INDEX] = (
+            jac[leg, 0] * pose_rate[0] + jac[leg, 1] * pose_rate[1] + jac[leg, 2] * pose_rate[2]
+        )
     return True
 
 

@@ -133,3 +133,17 @@ def test_cli_writes_replicates_and_a_single_run_is_unchanged(cli):
     assert "replicate" not in frame and len(frame) == metrics["samples"]
     single = run_experiment(load_config([]))
     assert "replicates" not in single.metrics and not single.replicate_metrics
+
+
+def test_timeseries_parquet_holds_the_result_table(robot, tmp_path):
+    """What a run writes (pyarrow, straight from the arrays) reads back as to_dataframe()."""
+    from prr_experiments import trajectories as tr
+    from prr_experiments.control import pd_controller
+    from prr_experiments.io import write_parquet
+    from prr_experiments.sim import SimSettings, simulate
+
+    result = simulate(robot, pd_controller(robot), tr.paper(), SimSettings(duration=0.002))
+    write_parquet(tmp_path / "timeseries.parquet", result.to_arrow())
+    pd.testing.assert_frame_equal(
+        pd.read_parquet(tmp_path / "timeseries.parquet"), result.to_dataframe()
+    )
