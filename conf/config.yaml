@@ -24,6 +24,7 @@ resume: false
 output:
   figures: null      # null: per-run figures for single runs, none inside sweeps
   timeseries: true
+  animation: false   # mechanism.gif (mechanism.mp4 too when ffmpeg is installed)
 report:
   enabled: true      # end-of-sweep report
   name: null         # null: sweep-<sweep directory name>

@@ -23,14 +23,32 @@ def write_atomic(path: Path, write: Callable[[Path], None]) -> Path:
     try:
         write(Path(temporary))
         # mkstemp creates 0600 files; give the result the usual permissions.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)
+        os.chmod(temporary, 0o666 & ~_umask())
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
     return path
+
+
+def write_atomic_named(path: Path, write: Callable[[Path], None]) -> Path:
+    """Like :func:`write_atomic`, for writers that choose the format by the file's suffix
+    (matplotlib's animation writers): ``write`` gets a path with ``path``'s own name, in a
+    temporary folder beside it, and the result is then renamed to ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=path.parent, prefix=f".{path.name}.") as folder:
+        temporary = Path(folder) / path.name
+        write(temporary)
+        os.chmod(temporary, 0o666 & ~_umask())
+        os.replace(temporary, path)
+    return path
+
+
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
 
 
 def _json_safe(value):

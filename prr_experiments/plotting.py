@@ -68,9 +68,10 @@ def torque_figure(result):
 
 
 def parameter_figure(result):
-    """Estimates of every parameter relative to its true value."""
+    """Estimates of every parameter relative to its true value at the same time (a payload
+    step changes the truth mid-run)."""
     figure, axis = plt.subplots(figsize=(7, 4))
-    ratio = result.theta_hat / result.theta_true
+    ratio = result.theta_hat / result.theta_true_series
     for j, name in enumerate(PARAMETER_NAMES):
         if np.ptp(ratio[:, j]) > 0 or abs(ratio[0, j] - 1) > 1e-12:
             axis.plot(result.time * 1e3, ratio[:, j], label=name)

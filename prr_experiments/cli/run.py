@@ -50,7 +50,8 @@ def summary_table(metrics: dict) -> str:
 def write_run_outputs(
     run_dir: Path, outcome: ExperimentOutcome, cfg: DictConfig, multirun: bool = False
 ) -> None:
-    """Time series, figures, then ``metrics.json`` last: its presence marks a finished run.
+    """Time series, figures, the animation (``output.animation``), then ``metrics.json`` last:
+    its presence marks a finished run.
 
     A replicated run also writes ``replicates.parquet`` (one row per replicate: its seeds and
     every metric); its time series is replicate 0's, or every replicate's with a
@@ -78,6 +79,10 @@ def write_run_outputs(
             figure = make(result)
             write_figure(run_dir / name, figure)
             plt.close(figure)
+    if cfg.output.animation and result.time.size > 1:
+        from prr_experiments.reports.animation import write_animation
+
+        write_animation(outcome.built.robot, result, run_dir)
     write_json(run_dir / "metrics.json", outcome.metrics)
 
 

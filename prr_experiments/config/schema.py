@@ -428,6 +428,7 @@ class OutputConfig:
     figures: bool | None = None  # per-run PNG figures; null: on for single runs, off in sweeps
     timeseries: bool = True  # timeseries.parquet
     all_replicates: bool = False  # timeseries of every replicate (a replicate column), not only 0
+    animation: bool = False  # mechanism.gif (and .mp4 with ffmpeg): the mechanism doing the move
 
 
 @dataclass

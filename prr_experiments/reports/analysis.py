@@ -178,6 +178,27 @@ def ratio_summary(pairs: pd.DataFrame, by: str | None) -> pd.DataFrame:
     return grouped
 
 
+def quartiles(values: pd.Series, by: pd.Series) -> pd.DataFrame:
+    """The 25th, 50th and 75th percentiles of ``values`` for each value of ``by``.
+
+    Parameters
+    ----------
+    values : pandas.Series
+        The numbers, one per run or pair.
+    by : pandas.Series
+        The group of each, same index.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: the groups, sorted; columns ``q25``, ``median``, ``q75``.
+    """
+    grouped = values.groupby(by)
+    return pd.DataFrame(
+        {"q25": grouped.quantile(0.25), "median": grouped.median(), "q75": grouped.quantile(0.75)}
+    )
+
+
 def controller_medians(frame: pd.DataFrame) -> pd.DataFrame:
     """Medians over the completed runs, one row per controller (one row if none is named).
 

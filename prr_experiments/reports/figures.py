@@ -1,5 +1,5 @@
 """The figures of a sweep report: the error and the synchronization benefit against a swept
-variable."""
+variable, each as medians with their interquartile range."""
 
 from __future__ import annotations
 
@@ -20,6 +20,7 @@ from prr_experiments.reports.analysis import (  # noqa: E402
     MAX_RATIOS,
     completed,
     config_key,
+    quartiles,
 )
 from prr_experiments.reports.render import Figure  # noqa: E402
 
@@ -30,14 +31,28 @@ def _axis_values(values: pd.Series) -> pd.Series:
     return numeric if numeric.notna().all() else values.astype(str)
 
 
+def _plot_quartiles(axis, spread: pd.DataFrame, label: str) -> None:
+    """The medians joined by a line, the interquartile range as error bars."""
+    median = spread["median"].to_numpy()
+    axis.errorbar(
+        spread.index,
+        median,
+        yerr=[median - spread["q25"].to_numpy(), spread["q75"].to_numpy() - median],
+        fmt="o-",
+        capsize=4,
+        label=label,
+    )
+
+
 def plot_against(
     frame: pd.DataFrame, pairs: pd.DataFrame, variable: str, report_dir: Path
 ) -> Figure:
     """Write ``against_<variable>.png`` into ``report_dir``.
 
-    Left: the median :data:`.analysis.HEADLINE` of each controller at each value of
-    ``variable`` (median over the other swept variables). Right: the median A-S / plain
-    adaptive ratios of the maximum errors, if ``pairs`` is broken down by ``variable``.
+    Left: the :data:`.analysis.HEADLINE` of each controller at each value of ``variable``
+    over the other swept variables, median and interquartile range. Right: the A-S / plain
+    adaptive ratios of the maximum errors, median and interquartile range, if ``pairs`` is
+    broken down by ``variable``.
 
     Parameters
     ----------
@@ -60,28 +75,24 @@ def plot_against(
     label = config_key(variable)
     done["_x"] = _axis_values(done[variable])
     for name, group in done.groupby(CONTROLLER_COLUMN):
-        medians = group.groupby("_x")[HEADLINE].median()
-        axes[0].plot(medians.index, medians.to_numpy(), "o-", label=name)
+        _plot_quartiles(axes[0], quartiles(group[HEADLINE], group["_x"]), name)
     axes[0].set_xlabel(label)
-    axes[0].set_ylabel(f"median {HEADLINE}")
+    axes[0].set_ylabel(HEADLINE)
     axes[0].grid(alpha=0.3)
     axes[0].legend()
     if not pairs.empty and label in pairs:
         xs = _axis_values(pairs[label])
         for metric in MAX_RATIOS:
-            medians = pairs.assign(_x=xs).groupby("_x")[metric].median()
-            axes[1].plot(
-                medians.index, medians.to_numpy(), "o-", label=metric.removeprefix("ratio ")
-            )
+            _plot_quartiles(axes[1], quartiles(pairs[metric], xs), metric.removeprefix("ratio "))
         axes[1].axhline(1.0, color="k", lw=0.8, ls=":")
-        axes[1].set_title("A-S / plain adaptive (below 1: A-S better)")
+        axes[1].set_title("A-S / plain adaptive, bars 25-75 % (below 1: A-S better)")
         axes[1].set_xlabel(label)
         axes[1].grid(alpha=0.3)
         axes[1].legend()
     else:
         axes[1].set_axis_off()
-    axes[0].set_title("Position error RMS (median over the rest)")
+    axes[0].set_title("Position error RMS (median, bars: 25-75 %)")
     name = f"against_{label.replace('.', '_')}.png"
     write_figure(Path(report_dir) / name, figure)
     plt.close(figure)
-    return Figure(name)
+    return Figure(name, f"Against {label}: median and interquartile range")

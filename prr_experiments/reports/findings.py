@@ -16,7 +16,8 @@ from prr_experiments.reports.analysis import (
     completed,
     config_key,
 )
-from prr_experiments.reports.render import Section, format_value
+from prr_experiments.reports.render import Section
+from prr_experiments.reports.units import config_unit, metric_unit, with_unit
 from prr_experiments.search_spaces import EDGE_FACTOR, SEARCH_SPACES, edge_of_range
 
 #: A change of the ratio smaller than this is "no difference".
@@ -62,10 +63,11 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
                 continue
             by_value = pairs.groupby(label)["ratio x max"].median()
             if by_value.max() - by_value.min() >= NEGLIGIBLE:
+                unit = config_unit(label)
                 effects.append(
                     f"{label} (x: {(by_value.min() - 1) * 100:+.1f} % at "
-                    f"{format_value(by_value.idxmin())}, {(by_value.max() - 1) * 100:+.1f} % at "
-                    f"{format_value(by_value.idxmax())})"
+                    f"{with_unit(by_value.idxmin(), unit)}, {(by_value.max() - 1) * 100:+.1f} % "
+                    f"at {with_unit(by_value.idxmax(), unit)})"
                 )
             else:
                 effects.append(f"not on {label}")
@@ -76,10 +78,13 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
         ordered = sorted(tuned.items(), key=lambda item: item[1]["value"])
         best_value = ordered[0][1]["value"]
         objective = ordered[0][1]["objective"]
+        unit = metric_unit(objective)
         lines.append(
             "With each controller's gains tuned under the same torque limit, the "
             f"{objective} is "
-            + ", ".join(f"{name} {entry['value']:.4g}" for name, entry in ordered)
+            + ", ".join(
+                f"{name} {with_unit(entry['value'], unit, '.4g')}" for name, entry in ordered
+            )
             + f": the worst is {ordered[-1][1]['value'] / best_value:.2f} times the best."
         )
     return lines
@@ -123,9 +128,10 @@ def benefit_sentences(pairs: pd.DataFrame, breakdown: list[str]) -> list[str]:
             continue
         x_ratio = by_value["ratio x max"]
         best, worst = x_ratio.idxmin(), x_ratio.idxmax()
+        unit = config_unit(label)
         lines.append(
-            f"- {label}: the benefit is largest at {format_value(best)} (x error "
-            f"{percent(x_ratio[best])}) and smallest at {format_value(worst)} "
+            f"- {label}: the benefit is largest at {with_unit(best, unit)} (x error "
+            f"{percent(x_ratio[best])}) and smallest at {with_unit(worst, unit)} "
             f"({percent(x_ratio[worst])})."
         )
     return lines
@@ -140,7 +146,10 @@ def controller_sentences(frame: pd.DataFrame) -> list[str]:
     if CONTROLLER_COLUMN not in done or done[CONTROLLER_COLUMN].nunique() < 2:
         return []
     medians = done.groupby(CONTROLLER_COLUMN)[HEADLINE].median().sort_values()
-    ranking = ", ".join(f"{name} {value:.4g} mm" for name, value in medians.items())
+    unit = metric_unit(HEADLINE)
+    ranking = ", ".join(
+        f"{name} {with_unit(value, unit, '.4g')}" for name, value in medians.items()
+    )
     lines = [f"- Median position-error RMS by controller: {ranking}."]
     if "pd" in medians and "as" in medians and medians["pd"] < medians["as"]:
         lines.append(
@@ -160,7 +169,11 @@ def gains_at_edges(tuned: dict) -> list[str]:
         for gain, value in entry["gains"].items():
             if edge_of_range(controller, gain, value):
                 low, high = SEARCH_SPACES[controller][gain]
-                edges.append(f"{controller} {gain} = {value:.4g} (range {low:g} to {high:g})")
+                unit = config_unit(f"controller.{gain}")
+                edges.append(
+                    f"{controller} {gain} = {with_unit(value, unit, '.4g')} (range {low:g} to "
+                    f"{with_unit(high, unit, 'g')})"
+                )
     return edges
 
 
@@ -210,7 +223,7 @@ def tuned_section(tuned: dict) -> Section:
     synchronization = tuned.get("as", {}).get("gains", {}).get("Gamma")
     if synchronization is not None and edge_of_range("as", "Gamma", synchronization) == "low":
         section.blocks.append(
-            f"- The tuned A-S has Gamma = {synchronization:.3g}, the bottom of its range: under "
+            f"- The tuned A-S has Gamma = {with_unit(synchronization, config_unit('controller.Gamma'), '.3g')}, the bottom of its range: under "
             "these conditions the tuner switches the synchronization term off."
         )
     trials = sorted({entry["trials"] for entry in tuned.values()})
@@ -220,11 +233,13 @@ def tuned_section(tuned: dict) -> Section:
     )
     if len(rows) > 1:
         objective = next(iter(tuned.values()))["objective"]
+        unit = metric_unit(objective)
         best, runner_up = rows[0], rows[1]
         section.blocks.append(
             f"- At its best, {best['controller']} has the smallest {objective} "
-            f"({best[objective]:.4g}), {runner_up[objective] / best[objective]:.2f} times less "
-            f"than {runner_up['controller']} ({runner_up[objective]:.4g})."
+            f"({with_unit(best[objective], unit, '.4g')}), "
+            f"{runner_up[objective] / best[objective]:.2f} times less than "
+            f"{runner_up['controller']} ({with_unit(runner_up[objective], unit, '.4g')})."
         )
     section.blocks.append(pd.DataFrame(rows))
     return section

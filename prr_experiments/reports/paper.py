@@ -2,7 +2,8 @@
 
 Runs the paper's experiment through the same path as ``prr-run`` (config composition, then
 :func:`prr_experiments.experiment.run_experiment`), at the default control rate and across
-2.5-40 kHz, and writes ``report.md``, its figures and ``numbers.json`` (every number in the
+2.5-40 kHz, and writes ``report.md``, the same as a standalone ``report.html``, its figures, the
+animation of the move (``figures/mechanism.gif``) and ``numbers.json`` (every number in the
 report, for the regeneration test).
 """
 
@@ -20,7 +21,8 @@ from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.io import write_atomic, write_figure, write_json
 from prr_experiments.paper import TABLE_2
 from prr_experiments.plotting import pose_error_figure, pose_figure, torque_figure
-from prr_experiments.reports.render import Figure, Section, render_markdown
+from prr_experiments.reports.animation import GIF_NAME, magnification, write_animation
+from prr_experiments.reports.render import Figure, Section, render_html, render_markdown
 
 RATES = (2_500.0, 5_000.0, 10_000.0, 20_000.0, 40_000.0)
 CONTROLLERS = ("as", "adaptive", "pd")
@@ -40,18 +42,22 @@ def _run(overrides):
 
 
 def paper_numbers() -> tuple[dict, object]:
-    """Every number of the report, and the default A-S result (for the figures)."""
+    """Every number of the report, and the default A-S run's
+    :class:`~prr_experiments.experiment.ExperimentOutcome` (for the figures and the
+    animation)."""
     numbers: dict = {"default": {}, "rates": {}, "literal": {}}
-    default = None
+    default = default_outcome = None
     for controller in CONTROLLERS:
         outcome = _run([f"controller={controller}"])
         numbers["default"][controller] = {k: outcome.metrics[k] for k in KEYS + RMS_KEYS}
         if controller == "as":
+            default_outcome = outcome
             default = outcome.result
             # The zero-order hold delays the torque by half a period on average.
             numbers["hold_delay_x_mm"] = float(
                 np.max(np.abs(default.pose_rate_desired[:, 0])) * 0.5 / default.control_rate * 1e3
             )
+            numbers["animation_magnification"] = magnification(default.pose_error)
     for rate in RATES:
         numbers["rates"][f"{rate:g}"] = {
             controller: {
@@ -72,7 +78,7 @@ def paper_numbers() -> tuple[dict, object]:
         "pose_error_max": error.tolist(),
         "constraint_residual_max_m": mujoco_run.metrics["constraint_residual_max_m"],
     }
-    return numbers, default
+    return numbers, default_outcome
 
 
 def _lines(*lines: str) -> str:
@@ -167,7 +173,7 @@ def sections(numbers: dict) -> list[Section]:
                 'The paper ("Adaptive Synchronization Control of a Planar Parallel Manipulator") simulates',
                 "its adaptive synchronization (A-S) controller on a 20 ms move of a 3-DOF P-R-R planar",
                 "parallel manipulator, from (0, 0, 10 deg) to (20 mm, 10 mm, 60 deg), with the gains",
-                "K_r = 18, K_e = 50.4, Gamma = 1.03, Lambda = 0.04 and the parameters of its Table 1. We",
+                "K_r = 18 N s/m, K_e = 50.4 N/m, Gamma = 1.03 s, Lambda = 0.04 1/s and the parameters of its Table 1. We",
                 "run the same move, gains and parameters[^layout] with the controller sampled at a fixed",
                 "rate and its torque held between samples[^rate], the paper's 50-degree reading of its",
                 "eq. 25[^eq25], and the composite estimator the paper's eq. 16 stands for[^eq16]. With no",
@@ -261,6 +267,25 @@ def sections(numbers: dict) -> list[Section]:
             Figure("figures/fig4_torque.png", "Figure 4: motor torques"),
         ],
     )
+    factor = numbers["animation_magnification"]
+    moving = Section(
+        "The move, animated",
+        [
+            _lines(
+                "The same run (A-S, 10 kHz): guides (grey), sliders, links and platform (blue), the",
+                "desired platform (dashed red), the path the platform centre traced (blue) and the",
+                "desired path (dotted red), the time in the corner; the right panel is a close-up of",
+                f"the platform. The pose errors are too small to see at this scale and are drawn {factor:g}",
+                f"times their size: the drawn pose is `X_d + {factor:g} (X - X_d)`, the sliders and links",
+                "placed for it by the robot's inverse kinematics. `prr-run output.animation=true` writes",
+                "the same for any run.",
+            ),
+            Figure(
+                f"figures/{GIF_NAME}",
+                f"Animation: the mechanism doing the move, errors x{factor:g}",
+            ),
+        ],
+    )
     literal = Section(
         "Eq. 25 as printed",
         [
@@ -272,7 +297,7 @@ def sections(numbers: dict) -> list[Section]:
         ],
     )
     notes = Section("Notes on the paper", [_lines(*FOOTNOTES), NOTES_AFTERWORD])
-    return [lead, table_2, across_rates, plant, figures, literal, notes]
+    return [lead, table_2, across_rates, plant, figures, moving, literal, notes]
 
 
 def render(numbers: dict) -> str:
@@ -280,8 +305,15 @@ def render(numbers: dict) -> str:
     return render_markdown(TITLE, sections(numbers))
 
 
+def render_page(numbers: dict, out: Path) -> str:
+    """The report as one standalone HTML page, its figures read from ``out`` and inlined."""
+    return render_html(TITLE, sections(numbers), out)
+
+
 def write_report(out: Path) -> Path:
-    numbers, default = paper_numbers()
+    """Run everything and write the report into ``out``; returns ``out / "report.md"``."""
+    numbers, outcome = paper_numbers()
+    default = outcome.result
     figures = out / "figures"
     for name, make in (
         ("fig2_pose.png", pose_figure),
@@ -291,9 +323,12 @@ def write_report(out: Path) -> Path:
         figure = make(default)
         write_figure(figures / name, figure)
         plt.close(figure)
+    write_animation(outcome.built.robot, default, figures)
     write_json(out / "numbers.json", numbers)
     text = render(numbers)
     write_atomic(out / "report.md", lambda temporary: temporary.write_text(text))
+    page = render_page(numbers, out)
+    write_atomic(out / "report.html", lambda temporary: temporary.write_text(page))
     return out / "report.md"
 
 

@@ -1,10 +1,12 @@
-"""One renderer for every report: a title and a list of :class:`Section` s, to Markdown and to
-self-contained HTML (figures inlined as base64 PNG).
+"""One renderer for every report: a title and a list of :class:`Section` s, to Markdown, and
+from that same Markdown to one self-contained HTML page (markdown-it-py with tables and
+footnotes; figures and animations inlined as base64).
 
 A section holds blocks in reading order: a paragraph (``str``; it may span several lines,
 which Markdown joins), a list item (a ``str`` starting with ``"- "``; consecutive items form
 one list), a table (:class:`pandas.DataFrame`, cells formatted by :func:`format_value`) or a
-:class:`Figure`.
+:class:`Figure`. Paragraphs and list items are Markdown (code spans, emphasis, footnote
+references); table cells are data and are escaped.
 """
 
 from __future__ import annotations
@@ -12,23 +14,54 @@ from __future__ import annotations
 import base64
 import html
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from markdown_it import MarkdownIt
+from mdit_py_plugins.footnote import footnote_plugin
 
 BULLET = "- "
+
+#: Media types of the files a report can embed, by suffix.
+MEDIA_TYPES = {".png": "image/png", ".gif": "image/gif", ".svg": "image/svg+xml"}
+
+#: The page's stylesheet: readable line length on screen, no clipped tables or figures when
+#: printed.
+STYLESHEET = """
+body { font: 16px/1.5 system-ui, -apple-system, "Segoe UI", sans-serif; color: #1d1d1f;
+       max-width: 62em; margin: 2em auto; padding: 0 1em; }
+h1 { font-size: 1.7em; line-height: 1.2; }
+h2 { font-size: 1.3em; margin-top: 2em; border-bottom: 1px solid #ddd; padding-bottom: 0.2em; }
+code { font: 0.9em ui-monospace, SFMono-Regular, Menlo, monospace; background: #f3f3f5;
+       padding: 0.1em 0.3em; border-radius: 3px; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.88em; display: block;
+        overflow-x: auto; }
+th, td { border: 1px solid #d0d0d5; padding: 0.25em 0.6em; text-align: left; }
+th { background: #f3f3f5; }
+tbody tr:nth-child(even) { background: #fafafb; }
+img { max-width: 100%; height: auto; display: block; margin: 1em 0; }
+.footnotes { font-size: 0.9em; color: #444; }
+@media print {
+  body { max-width: none; margin: 0; font-size: 11pt; }
+  h2 { break-after: avoid; }
+  table, img, li { break-inside: avoid; }
+  table { display: table; overflow: visible; }
+  a { color: inherit; text-decoration: none; }
+}
+"""
 
 
 @dataclass(frozen=True)
 class Figure:
-    """An image of the report.
+    """An image of the report: a PNG figure or a GIF animation.
 
     Parameters
     ----------
     path : str
-        The PNG file, relative to the report folder.
+        The image file (a suffix of :data:`MEDIA_TYPES`), relative to the report folder.
     caption : str or None
         Alternative text; the file name when None.
     """
@@ -89,9 +122,30 @@ def _grouped(blocks: list[Block]) -> list[Block | list[str]]:
     return grouped
 
 
+# Characters that Markdown would read as markup in a table cell: code, emphasis, links, raw
+# HTML, the cell separator. An underscore only counts at a word boundary (x_err_max_mm is
+# plain text, _x_ is emphasis).
+_CELL_MARKUP = re.compile(r"([\\`*\[\]<>|]|(?<!\w)_|_(?!\w))")
+# A star between two word characters is a unit's product (N*m), never emphasis; Markdown
+# would otherwise pair it with the next one ("N*m ... N*m" in italics).
+_UNIT_STAR = re.compile(r"(?<=\w)\*(?=\w)")
+_CODE_SPAN = re.compile(r"(`+)(?:.+?)\1", re.DOTALL)
+
+
 def _markdown_cell(text: str) -> str:
-    # A pipe or a line break inside a cell would end the cell or the table row.
-    return text.replace("|", "\\|").replace("\n", " ")
+    # A line break inside a cell would end the table row.
+    return _CELL_MARKUP.sub(r"\\\1", text).replace("\n", " ")
+
+
+def prose(text: str) -> str:
+    """A paragraph or list item as written, with every unit star (``N*m``) escaped outside
+    code spans, so that only intended emphasis (``**bold**``) is emphasis."""
+    parts, start = [], 0
+    for span in _CODE_SPAN.finditer(text):
+        parts += [_UNIT_STAR.sub(r"\\*", text[start : span.start()]), span.group(0)]
+        start = span.end()
+    parts.append(_UNIT_STAR.sub(r"\\*", text[start:]))
+    return "".join(parts)
 
 
 def _markdown_row(cells: list[str]) -> str:
@@ -117,41 +171,75 @@ def render_markdown(title: str, sections: list[Section]) -> str:
             lines += [f"## {section.heading}", ""]
         for block in _grouped(section.blocks):
             if isinstance(block, list):
-                lines += [*block, ""]
+                lines += [*map(prose, block), ""]
             elif isinstance(block, str):
-                lines += [block, ""]
+                lines += [prose(block), ""]
             elif isinstance(block, pd.DataFrame):
                 lines += [markdown_table(block), ""]
             else:
-                lines += [f"![{block.alt}]({block.path})", ""]
+                lines += [f"![{_markdown_cell(block.alt)}]({block.path})", ""]
     return "\n".join(lines)
 
 
+def data_uri(path: Path) -> str:
+    """The file as a ``data:`` URI (its media type from :data:`MEDIA_TYPES`).
+
+    Raises
+    ------
+    ValueError
+        If the suffix is not one of :data:`MEDIA_TYPES`.
+    """
+    path = Path(path)
+    media_type = MEDIA_TYPES.get(path.suffix.lower())
+    if media_type is None:
+        raise ValueError(
+            f"figure {str(path)!r} is not allowed: its suffix must be one of {list(MEDIA_TYPES)}"
+        )
+    return f"data:{media_type};base64,{base64.b64encode(path.read_bytes()).decode()}"
+
+
+def _inline_image(renderer, tokens, idx, options, env) -> str:
+    """markdown-it's image rule, with the file read from the report folder and inlined."""
+    token = tokens[idx]
+    token.attrSet("src", data_uri(Path(env["report_dir"]) / token.attrGet("src")))
+    return renderer.image(tokens, idx, options, env)
+
+
+def _parser() -> MarkdownIt:
+    # CommonMark with GitHub's pipe tables and footnotes; raw HTML off: a report's text is
+    # never markup of its own.
+    parser = MarkdownIt("commonmark", {"html": False}).enable("table").use(footnote_plugin)
+    parser.add_render_rule("image", _inline_image)
+    return parser
+
+
+def markdown_to_html(title: str, markdown: str, report_dir: Path) -> str:
+    """A Markdown report as one standalone HTML page.
+
+    Parameters
+    ----------
+    title : str
+        The page's ``<title>``.
+    markdown : str
+        The report (:func:`render_markdown`); its images are paths relative to ``report_dir``.
+    report_dir : pathlib.Path
+        The folder the images are read from, to be inlined as ``data:`` URIs.
+
+    Returns
+    -------
+    str
+        The page: the stylesheet, the rendered body; no reference to any other file.
+    """
+    body = _parser().render(markdown, {"report_dir": Path(report_dir)})
+    return (
+        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f"<title>{html.escape(title)}</title>\n<style>{STYLESHEET}</style>\n</head>\n"
+        f"<body>\n{body}</body>\n</html>\n"
+    )
+
+
 def render_html(title: str, sections: list[Section], report_dir: Path) -> str:
-    """The report as one HTML page, figures read from ``report_dir`` and inlined."""
-    parts = [
-        "<!DOCTYPE html><html><head><meta charset='utf-8'>",
-        f"<title>{html.escape(title)}</title>",
-        "<style>body{font-family:sans-serif;max-width:70em;margin:2em auto}"
-        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
-        "padding:0.2em 0.5em;font-size:0.9em}img{max-width:100%}</style></head><body>",
-        f"<h1>{html.escape(title)}</h1>",
-    ]
-    for section in sections:
-        if section.heading is not None:
-            parts.append(f"<h2>{html.escape(section.heading)}</h2>")
-        for block in _grouped(section.blocks):
-            if isinstance(block, list):
-                items = "".join(f"<li>{html.escape(item[len(BULLET) :])}</li>" for item in block)
-                parts.append(f"<ul>{items}</ul>")
-            elif isinstance(block, str):
-                parts.append(f"<p>{html.escape(block)}</p>")
-            elif isinstance(block, pd.DataFrame):
-                parts.append(block.map(format_value).to_html(index=False, escape=True))
-            else:
-                data = base64.b64encode((Path(report_dir) / block.path).read_bytes()).decode()
-                parts.append(
-                    f"<img alt='{html.escape(block.alt)}' src='data:image/png;base64,{data}'>"
-                )
-    parts.append("</body></html>")
-    return "\n".join(parts)
+    """The report as one HTML page: :func:`render_markdown` through :func:`markdown_to_html`,
+    figures read from ``report_dir`` and inlined."""
+    return markdown_to_html(title, render_markdown(title, sections), report_dir)

@@ -42,6 +42,8 @@ class SimulationResult:
     ``"left_workspace"``, ``"singular"``, ``"fk_failed"``, ``"controller_failed"``), with
     ``reason`` in words; the signals then hold what was simulated up to the failure.
     ``oracle`` is True when the estimator used the true parameters (simulation only).
+    ``theta_true`` is the plant's parameters at the end of the run (after any payload step),
+    ``theta_true_series`` (n_samples, same entries) those during each sample's period.
     """
 
     time: np.ndarray
@@ -73,6 +75,7 @@ class SimulationResult:
     estimator: str
     oracle: bool
     theta_true: np.ndarray
+    theta_true_series: np.ndarray
     theta_nominal: np.ndarray
     control_rate: float
     metadata: dict = field(default_factory=dict)

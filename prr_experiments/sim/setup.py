@@ -239,6 +239,16 @@ def true_parameters(theta: np.ndarray, friction, count: int) -> np.ndarray:
     return np.concatenate([theta, coulomb, friction.viscous - theta[5]])
 
 
+def true_parameter_series(schedule, friction, count: int, samples: int) -> np.ndarray:
+    """The plant's true parameters during each of the first ``samples`` control periods,
+    shape (samples, count): :func:`true_parameters` of ``schedule.theta_before`` before the
+    payload step's sample, of ``schedule.theta_after`` from it on (as the plants apply it)."""
+    before = true_parameters(schedule.theta_before, friction, count)
+    after = true_parameters(schedule.theta_after, friction, count)
+    stepped = np.arange(samples) >= schedule.step_index
+    return np.where(stepped[:, None], after, before)
+
+
 def _run_params(
     controller: Controller, settings: SimSettings, schedule, friction
 ) -> ControllerParams:

@@ -19,6 +19,7 @@ from prr_experiments.sim.setup import (
     RunSetup,
     detail_text,
     prepare_run,
+    true_parameter_series,
     true_parameters,
 )
 
@@ -184,6 +185,12 @@ def assemble_result(
         oracle=controller.is_oracle,
         theta_true=true_parameters(
             setup.theta_true, replicate.plant.friction, controller.params.theta_nominal.size
+        ),
+        theta_true_series=true_parameter_series(
+            replicate.plant.payload,
+            replicate.plant.friction,
+            controller.params.theta_nominal.size,
+            done,
         ),
         theta_nominal=controller.params.theta_nominal.copy(),
         control_rate=setup.settings.control_rate,

@@ -2,16 +2,20 @@
 
 import base64
 import math
+import re
 
 import matplotlib.pyplot as plt
 import pandas as pd
+import pytest
 
 from prr_experiments.io import write_figure
 from prr_experiments.reports.render import (
     Figure,
     Section,
+    data_uri,
     format_value,
     markdown_table,
+    prose,
     render_html,
     render_markdown,
 )
@@ -51,16 +55,60 @@ def test_markdown_table_cells_cannot_break_the_table():
     ]
 
 
-def test_html_is_self_contained_and_in_reading_order(tmp_path):
+def _write_plot(path):
     figure, axes = plt.subplots()
     axes.plot([0, 1], [1, 0])
-    write_figure(tmp_path / "plot.png", figure)
+    write_figure(path, figure)
     plt.close(figure)
+
+
+def test_html_is_self_contained_and_in_reading_order(tmp_path):
+    _write_plot(tmp_path / "plot.png")
     sections = [Section("S & T", ["p <1>", "- item", "p2", Figure("plot.png")])]
     page = render_html("Report", sections, tmp_path)
     inline = base64.b64encode((tmp_path / "plot.png").read_bytes()).decode()
-    assert f"<img alt='plot.png' src='data:image/png;base64,{inline}'>" in page
+    assert f'<img src="data:image/png;base64,{inline}" alt="plot.png" />' in page
+    assert "<title>Report</title>" in page and "<h1>Report</h1>" in page
     body = page.split("<h2>S &amp; T</h2>", 1)[1]
-    positions = [body.index(part) for part in ("<p>p &lt;1&gt;</p>", "<ul><li>item</li></ul>")]
+    positions = [body.index(part) for part in ("<p>p &lt;1&gt;</p>", "<li>item</li>")]
     positions += [body.index("<p>p2</p>"), body.index("<img")]
     assert positions == sorted(positions)
+    # Nothing but inlined data: no file, no network.
+    assert not re.search(r"""(src|href)=["'](?!data:|#)""", page)
+
+
+def test_html_renders_the_markdown_it_is_made_from(tmp_path):
+    sections = [
+        Section(
+            None,
+            [
+                "Run `prr-run` for **simulation only** results[^n], 24.08 N*m and 0.96 N*m.",
+                "[^n]: A footnote.",
+            ],
+        ),
+        Section("T", [pd.DataFrame({"key": ["x_err_max_mm", "*a* | `b`"], "v": [1.5, 2.0]})]),
+    ]
+    page = render_html("Title", sections, tmp_path)
+    assert "<code>prr-run</code>" in page and "<strong>simulation only</strong>" in page
+    # A unit's star is a star, never the start of emphasis.
+    assert "24.08 N*m and 0.96 N*m." in page and "<em>" not in page
+    assert 'class="footnote-ref"' in page and "A footnote." in page
+    # Table cells are data: their stars, backticks and pipes are shown as typed.
+    rows = re.findall(r"<tr>(.*?)</tr>", page, re.DOTALL)
+    assert len(rows) == 3
+    assert "<td>*a* | `b`</td>" in rows[2] and "<td>x_err_max_mm</td>" in rows[1]
+
+
+def test_prose_escapes_unit_stars_outside_code_spans_only():
+    assert prose("5 N*m, **bold**, `a*b`") == "5 N\\*m, **bold**, `a*b`"
+
+
+def test_gif_figures_are_inlined_as_gif_and_other_files_are_refused(tmp_path):
+    (tmp_path / "a.gif").write_bytes(b"GIF89a")
+    assert (
+        data_uri(tmp_path / "a.gif")
+        == "data:image/gif;base64," + base64.b64encode(b"GIF89a").decode()
+    )
+    (tmp_path / "a.bmp").write_bytes(b"BM")
+    with pytest.raises(ValueError, match=r"figure '.*a\.bmp' is not allowed: its suffix must be"):
+        data_uri(tmp_path / "a.bmp")
