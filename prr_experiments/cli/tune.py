@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 from pathlib import Path
 
 import optuna
@@ -68,8 +69,10 @@ def tune(
     objective: str = "position_err_rms_mm",
     torque_limit: float = math.inf,
     seed: int = 0,
+    progress_bar: bool = False,
 ) -> optuna.Study:
-    """Run (or resume) the study and return it."""
+    """Run (or resume) the study and return it; ``progress_bar`` shows Optuna's bar (trials
+    done, time elapsed and left) on stderr."""
     if controller not in SEARCH_SPACES:
         raise ValueError(
             f"controller = {controller!r} is not allowed; allowed: {list(SEARCH_SPACES)}"
@@ -88,7 +91,11 @@ def tune(
         # Start from the documented defaults, so the best can only improve on them.
         defaults = load_config([f"controller={controller}"]).controller
         study.enqueue_trial({key: float(defaults[key]) for key in SEARCH_SPACES[controller]})
-    study.optimize(make_objective(controller, overrides, objective, torque_limit), n_trials=trials)
+    study.optimize(
+        make_objective(controller, overrides, objective, torque_limit),
+        n_trials=trials,
+        show_progress_bar=progress_bar,
+    )
     return study
 
 
@@ -121,7 +128,13 @@ def record(report_dir: Path, study: optuna.Study, best: optuna.trial.FrozenTrial
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    # The whole docstring as written (its first sentence spans two lines), less its markup.
+    description = re.sub(r":func:`([^`]+)`", r"\1", __doc__).replace("``", "")
+    parser = argparse.ArgumentParser(
+        prog="prr-tune",
+        description=description,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("--controller", required=True, choices=sorted(SEARCH_SPACES))
     parser.add_argument("--trials", type=int, default=40)
     parser.add_argument("--storage", default="sqlite:///outputs/tune.db")
@@ -146,6 +159,7 @@ def main(argv: list[str] | None = None) -> None:
         args.objective,
         args.torque_limit,
         args.seed,
+        progress_bar=True,
     )
     best = best_feasible(study)
     if best is None:

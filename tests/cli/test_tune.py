@@ -1,9 +1,11 @@
 import json
 import math
+import re
 
 import optuna
+import pytest
 
-from prr_experiments.cli.tune import best_feasible, record, tune
+from prr_experiments.cli.tune import best_feasible, main, record, tune
 from prr_experiments.reports.findings import tuned_section
 from prr_experiments.reports.load import read_tuned
 
@@ -29,3 +31,19 @@ def test_tuning_respects_the_torque_limit_resumes_and_records(tmp_path):
     assert entry["trials"] == 6 and entry["torque_limit_Nm"] == 25.0
     table = tuned_section(read_tuned(path)).blocks[-1]
     assert table["controller"].tolist() == ["pd"]
+
+
+def test_help_shows_the_whole_description(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["--help"])
+    assert stop.value.code == 0
+    text = capsys.readouterr().out
+    assert "for the smallest pose error under a\ntorque limit; the fair" in text
+    assert "shown by prr-report." in text and "``" not in text and ":func:" not in text
+
+
+def test_command_shows_a_progress_bar_with_the_time_left(tmp_path, capsys):
+    main(["--controller", "pd", "--trials", "2", "--storage", f"sqlite:///{tmp_path}/t.db"])
+    bar = capsys.readouterr().err
+    # tqdm's bar through Optuna: trials done of the total, [elapsed<left].
+    assert "2/2" in bar and re.search(r"\[\d+:\d\d<\d+:\d\d", bar), bar
