@@ -46,8 +46,8 @@ def test_report_files_and_summary(sweep):
     assert sorted(summary["status"].value_counts().items()) == [("completed", 6), ("diverged", 6)]
     assert len(pd.read_parquet(report / "summary.parquet")) == 12
     page = (report / "report.html").read_text()
-    assert "data:image/png;base64," in page and "src='against" not in page  # self-contained
-    assert "progress 12/12 runs done, 6 failed" in process.stdout
+    assert "data:image/png;base64," in page and 'src="against' not in page  # self-contained
+    assert "progress 12/12 runs done, 6 failed [####################] 100 %" in process.stdout
 
 
 def test_failed_runs_are_listed_with_reasons(sweep):
