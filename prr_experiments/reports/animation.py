@@ -196,7 +196,7 @@ class _Drawing:
         return []
 
 
-def write_animation(robot, result, out_dir: Path) -> list[Path]:
+def write_animation(robot, result, out_dir: Path, frames: int = MAX_FRAMES) -> list[Path]:
     """Write ``mechanism.gif`` (and ``mechanism.mp4`` when matplotlib finds ffmpeg) into
     ``out_dir``.
 
@@ -208,13 +208,15 @@ def write_animation(robot, result, out_dir: Path) -> list[Path]:
         The run, at least one sample.
     out_dir : pathlib.Path
         The folder (created if needed).
+    frames : int
+        The most frames to draw (:func:`frame_indices`).
 
     Returns
     -------
     list of pathlib.Path
         The files written, the GIF first.
     """
-    indices = frame_indices(result.time.size)
+    indices = frame_indices(result.time.size, frames)
     drawing = _Drawing(robot, result, magnification(result.pose_error), indices)
     movie = animation.FuncAnimation(
         drawing.figure, drawing.update, frames=[int(k) for k in indices], blit=False

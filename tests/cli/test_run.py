@@ -40,6 +40,19 @@ def test_default_run_writes_every_output_and_prints_table_2(cli):
     error_mm = (frame["x"] - frame["x_d"]).to_numpy() * 1e3
     assert error_mm[np.argmax(np.abs(error_mm))] == pytest.approx(metrics["x_err_max_mm"])
     assert not list(run_dir.glob("*.tmp")) and not list(run_dir.glob(".*.tmp"))
+    assert not (run_dir / "mechanism.gif").exists()  # output.animation is off by default
+
+
+def test_animation_is_written_on_request(cli):
+    process = cli("output.animation=true", "output.figures=false", "sim.control_rate=2000")
+    assert process.returncode == 0, process.stderr
+    run_dir = _only_run_dir(cli.cwd / "outputs" / "runs")
+    gif = run_dir / "mechanism.gif"
+    assert gif.is_file() and 0 < gif.stat().st_size < 3e6
+    assert gif.read_bytes()[:6] == b"GIF89a"
+    assert [
+        p.name for p in run_dir.iterdir() if p.name.startswith(".") and p.name != ".hydra"
+    ] == []
 
 
 def test_python_api_runs_the_same_experiment(cli):

@@ -123,6 +123,20 @@ def test_payload_step_changes_the_plant_at_its_time(robot):
     before = base.time <= 0.01
     np.testing.assert_array_equal(stepped.pose[before], base.pose[before])
     assert np.max(np.abs(stepped.pose[~before] - base.pose[~before])) > 1e-6
+    # The truth the result records: unloaded before the step's sample, 2 kg heavier from it.
+    unloaded = stepped.time < 0.01 - 1e-12
+    series = stepped.theta_true_series
+    assert series.shape == stepped.theta_hat.shape and 0 < unloaded.sum() < len(series)
+    np.testing.assert_array_equal(
+        series[unloaded], np.broadcast_to(robot.theta, series[unloaded].shape)
+    )
+    np.testing.assert_array_equal(
+        series[~unloaded], np.broadcast_to(stepped.theta_true, series[~unloaded].shape)
+    )
+    assert stepped.theta_true[0] == pytest.approx(robot.theta[0] + 2.0)
+    np.testing.assert_array_equal(
+        base.theta_true_series, np.broadcast_to(robot.theta, series.shape)
+    )
 
 
 def test_torque_saturation_is_respected(robot):
