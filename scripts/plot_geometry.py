@@ -14,18 +14,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from prr_experiments.reports.animation import mechanism_points
 from prr_experiments.robot import PRRRobot
 from prr_experiments.trajectories import PAPER_END, PAPER_START
 
 
 def draw_pose(axis, robot: PRRRobot, pose, colour: str, label: str) -> None:
-    geometry = robot.geometry
     pose = np.asarray(pose, dtype=float)
-    q = robot.inverse_kinematics(pose)
-    cos_phi, sin_phi = np.cos(pose[2]), np.sin(pose[2])
-    rotation = np.array([[cos_phi, -sin_phi], [sin_phi, cos_phi]])
-    sliders = geometry.guide_points + q[:, None] * geometry.guide_directions
-    joints = pose[:2] + geometry.platform_joints @ rotation.T
+    robot.check_pose(pose)
+    points = mechanism_points(robot, pose)
+    sliders, joints = points.sliders, points.joints
     triangle = np.vstack([joints, joints[:1]]) * 1e3
     axis.fill(triangle[:, 0], triangle[:, 1], color=colour, alpha=0.25)
     axis.plot(triangle[:, 0], triangle[:, 1], color=colour, lw=1.5, label=label)

@@ -122,10 +122,10 @@ def _grouped(blocks: list[Block]) -> list[Block | list[str]]:
     return grouped
 
 
-# Characters that Markdown would read as markup in a table cell: code, emphasis, links, raw
-# HTML, the cell separator. An underscore only counts at a word boundary (x_err_max_mm is
-# plain text, _x_ is emphasis).
-_CELL_MARKUP = re.compile(r"([\\`*\[\]<>|]|(?<!\w)_|_(?!\w))")
+# Characters that start markup in a table cell: code, emphasis, a link or footnote ("[", its
+# "]" is then plain), an autolink ("<"), the cell separator. An underscore only counts at a
+# word boundary (x_err_max_mm is plain text, _x_ is emphasis).
+_CELL_MARKUP = re.compile(r"([\\`*\[<|]|(?<!\w)_|_(?!\w))")
 # A star between two word characters is a unit's product (N*m), never emphasis; Markdown
 # would otherwise pair it with the next one ("N*m ... N*m" in italics).
 _UNIT_STAR = re.compile(r"(?<=\w)\*(?=\w)")

@@ -44,7 +44,7 @@ MARKDOWN_MARKERS = {
     "heading": re.compile(r"^#{1,6} ", re.MULTILINE),
     "table rule": re.compile(r"\|\s*---"),
     "list item": re.compile(r"^- ", re.MULTILINE),
-    "escape": re.compile(r"\\[*_`|\[\]<>]"),
+    "escape": re.compile(r"\\[*_`|\[<]"),
 }
 
 
