@@ -11,6 +11,7 @@ import matplotlib
 # backend.
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from prr_experiments.io import write_figure  # noqa: E402
@@ -31,11 +32,20 @@ def _axis_values(values: pd.Series) -> pd.Series:
     return numeric if numeric.notna().all() else values.astype(str)
 
 
-def _plot_quartiles(axis, spread: pd.DataFrame, label: str) -> None:
-    """The medians joined by a line, the interquartile range as error bars."""
+#: Horizontal shift between the series of one panel, as a fraction of the axis' extent, so
+#: that their error bars do not hide each other.
+DODGE = 0.012
+
+
+def _plot_quartiles(axis, spread: pd.DataFrame, label: str, series: int, count: int) -> None:
+    """The medians joined by a line, the interquartile range as error bars; series number
+    ``series`` of ``count`` is shifted sideways a little (numeric axes only)."""
     median = spread["median"].to_numpy()
+    x = spread.index.to_numpy()
+    if pd.api.types.is_numeric_dtype(spread.index) and len(x) > 1:
+        x = x + (series - (count - 1) / 2) * DODGE * float(np.ptp(x))
     axis.errorbar(
-        spread.index,
+        x,
         median,
         yerr=[median - spread["q25"].to_numpy(), spread["q75"].to_numpy() - median],
         fmt="o-",
@@ -74,16 +84,19 @@ def plot_against(
     done = completed(frame).copy()
     label = config_key(variable)
     done["_x"] = _axis_values(done[variable])
-    for name, group in done.groupby(CONTROLLER_COLUMN):
-        _plot_quartiles(axes[0], quartiles(group[HEADLINE], group["_x"]), name)
+    controllers = done.groupby(CONTROLLER_COLUMN)
+    for series, (name, group) in enumerate(controllers):
+        spread = quartiles(group[HEADLINE], group["_x"])
+        _plot_quartiles(axes[0], spread, name, series, controllers.ngroups)
     axes[0].set_xlabel(label)
     axes[0].set_ylabel(HEADLINE)
     axes[0].grid(alpha=0.3)
     axes[0].legend()
     if not pairs.empty and label in pairs:
         xs = _axis_values(pairs[label])
-        for metric in MAX_RATIOS:
-            _plot_quartiles(axes[1], quartiles(pairs[metric], xs), metric.removeprefix("ratio "))
+        for series, metric in enumerate(MAX_RATIOS):
+            ratio = metric.removeprefix("ratio ")
+            _plot_quartiles(axes[1], quartiles(pairs[metric], xs), ratio, series, len(MAX_RATIOS))
         axes[1].axhline(1.0, color="k", lw=0.8, ls=":")
         axes[1].set_title("A-S / plain adaptive, bars 25-75 % (below 1: A-S better)")
         axes[1].set_xlabel(label)
