@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from matplotlib import animation
 from PIL import Image
 
 from prr_experiments import trajectories as tr
@@ -9,6 +10,7 @@ from prr_experiments.control import pd_controller
 from prr_experiments.reports.animation import (
     GIF_NAME,
     MAX_DRAWN_ANGLE_ERROR,
+    MP4_NAME,
     VISIBLE_POSITION_ERROR,
     frame_indices,
     magnification,
@@ -73,3 +75,15 @@ def test_gif_has_one_frame_per_index_and_shows_motion(tmp_path):
         gif.seek(6)
         middle = np.asarray(gif.convert("RGB"), dtype=float)
     assert np.abs(first - middle).mean() > 0.5
+
+
+@pytest.mark.skipif(
+    not animation.writers.is_available("ffmpeg"), reason="ffmpeg is not installed: GIF only"
+)
+def test_mp4_is_written_too_when_ffmpeg_is_present(tmp_path):
+    robot = PRRRobot.default()
+    rate = 5_000.0
+    result = simulate(robot, pd_controller(robot, rate), tr.paper(), SimSettings(control_rate=rate))
+    written = write_animation(robot, result, tmp_path, frames=6)
+    assert [path.name for path in written] == [GIF_NAME, MP4_NAME]
+    assert written[1].read_bytes()[4:8] == b"ftyp"  # an MP4 container
