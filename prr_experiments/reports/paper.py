@@ -124,7 +124,7 @@ FOOTNOTES = (
     "    are not given either: a uniform plate and slender rods.",
     "[^rate]: The paper gives neither `K_C` (we use identity), the estimator's `lambda_0`, `k_0`,",
     "    `P(0)`, `lambda_f`, nor the control sampling rate and integrator (we use 10 kHz and RK4",
-    "    with 10 substeps, and show 2.5-40 kHz).",
+    "    with steps of at most 100 us, one per period, and show 2.5-40 kHz).",
     "[^eq25]: Eq. 25 adds `phi_f` (60 deg) to `phi_I` (10 deg) and would end at 70 deg, while",
     "    the text states the end pose 60 deg and `v_phi = 43.63 rad/s` (a 50-degree turn in",
     "    20 ms). We use the 50-degree reading; the literal one is in the last table.",
