@@ -14,6 +14,8 @@ defaults:
   - mismatch: none
   - _self_
   - experiment: null
+  - condition: null  # a robustness-study condition (conf/condition)
+  - arm: null        # a study's controller arm (conf/arm)
 
 experiment_name: paper
 # Metric returned to sweepers (a key of metrics.json).

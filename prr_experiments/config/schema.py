@@ -442,6 +442,17 @@ class ReportConfig:
 
 
 @dataclass
+class StudyConfig:
+    """Labels of a run inside a study (set by the ``condition`` and ``arm`` presets; the
+    reports group and pair runs by them)."""
+
+    condition: str | None = None  # the condition preset's name
+    split: str | None = None  # train | held_out
+    description: str | None = None  # the condition in words, with its magnitudes
+    arm: str | None = None  # the controller arm: controller and gains, e.g. as_paper
+
+
+@dataclass
 class ExperimentConfig:
     """The whole run: one node per config group plus outputs and the sweep objective."""
 
@@ -457,6 +468,7 @@ class ExperimentConfig:
     mismatch: MismatchConfig = MISSING
     output: OutputConfig = field(default_factory=OutputConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
+    study: StudyConfig = field(default_factory=StudyConfig)
     experiment_name: str = "paper"
     resume: bool = False  # in a sweep: skip jobs whose metrics.json already exists
     objective: str = "position_err_rms_mm"  # metric returned to sweepers
@@ -499,7 +511,11 @@ OPTION_SCHEMAS: dict[str, dict[str, type]] = {
 }
 
 #: Top-level nodes that are not config groups but have a schema of their own.
-NODE_SCHEMAS: dict[str, type] = {"output": OutputConfig, "report": ReportConfig}
+NODE_SCHEMAS: dict[str, type] = {
+    "output": OutputConfig,
+    "report": ReportConfig,
+    "study": StudyConfig,
+}
 
 
 def _app_config_groups() -> str:

@@ -228,6 +228,31 @@ def regressor_column_rms(
     return np.where(rms > 0, rms, 1.0)
 
 
+#: A parameter whose share of the reference's inverse dynamics (its column's RMS times its
+#: nominal value, N) is below this fraction of the largest share counts as not excited.
+UNEXCITED_FRACTION = 1e-3
+
+
+def excitation_floor(rms: np.ndarray, theta_nominal: np.ndarray) -> np.ndarray:
+    """Column RMS values raised to at least the level at which each parameter's share of the
+    force, ``rms_i |theta_i|``, is :data:`UNEXCITED_FRACTION` of the largest share.
+
+    ``P(0) = rate / rms^2`` would otherwise be unbounded for a parameter the reference hardly
+    excites (a circle at constant orientation: the platform-inertia column's RMS is 5e-14,
+    ``P(0)`` 7e27), and measurement noise on ``q_dot`` alone then drives that estimate off in
+    two samples.
+    """
+    share = rms * np.abs(theta_nominal)
+    magnitude = np.abs(theta_nominal)
+    floor = np.divide(
+        UNEXCITED_FRACTION * share.max(),
+        magnitude,
+        out=np.zeros_like(rms),
+        where=magnitude > 0,
+    )
+    return np.maximum(rms, floor)
+
+
 @dataclass(frozen=True)
 class Controller:
     """A sampled-data controller of the P-R-R robot (``kind`` is ``"pd"``, ``"as"`` or
@@ -467,6 +492,7 @@ def as_controller(
             initial = np.asarray(estimator.initial_gain, dtype=float)
         elif references is not None:
             rms = regressor_column_rms(model, references, count, estimator.coulomb_velocity)
+            rms = excitation_floor(rms, _nominal(model, theta_nominal, count))
             initial = estimator.adaptation_rate / rms**2
         else:
             raise ValueError(

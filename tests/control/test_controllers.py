@@ -294,3 +294,28 @@ def test_filtered_difference_stability_limit(robot, filter_rate, gamma, stable):
     assert (result.status == "completed") == stable, result.reason
     if stable:
         assert np.max(np.abs(result.torque)) < 30.0
+
+
+def test_unexcited_parameter_gets_a_bounded_initial_gain(robot):
+    """A circle at constant orientation hardly excites the platform inertia (column RMS 5e-14):
+    its P(0) is bounded by the excitation floor, and velocity noise no longer throws the
+    estimate off (before the floor the run left the workspace at 0.2 ms)."""
+    from prr_experiments.control.controllers import (
+        UNEXCITED_FRACTION,
+        excitation_floor,
+        regressor_column_rms,
+    )
+    from prr_experiments.sim import SensorSettings, SimSettings, simulate
+    from prr_experiments.sim.setup import reference_samples, sample_times
+
+    circle = tr.Circle()
+    references = reference_samples(circle, sample_times(circle.duration, 2_000.0))
+    rms = regressor_column_rms(robot, references)
+    floored = excitation_floor(rms, robot.theta)
+    share = floored * robot.theta
+    assert rms[1] < 1e-10 and np.isclose(share[1], UNEXCITED_FRACTION * share.max())
+    excited = rms * robot.theta >= share[1]
+    np.testing.assert_array_equal(floored[excited], rms[excited])
+    controller = as_controller(robot, references=references)
+    noisy = SimSettings(sensor=SensorSettings(velocity_noise=1e-4))
+    assert simulate(robot, controller, circle, noisy).ok
