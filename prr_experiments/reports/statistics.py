@@ -227,9 +227,7 @@ def ratio_statistics(
     if n < 2:
         return _undefined(n, "one pair: no interval", ratios)
     if np.all(ratios == ratios[0]):
-        return _undefined(
-            n, f"all {n} ratios equal {ratios[0]:.6g}: no spread to resample", ratios
-        )
+        return _undefined(n, f"all {n} ratios equal {ratios[0]:.6g}: no spread to resample", ratios)
     result = bootstrap(
         (a, b),
         _median_of_ratios,
@@ -290,7 +288,8 @@ def _check_matched(merged: pd.DataFrame, keys: list[str]) -> None:
 def _check_seeds(merged: pd.DataFrame, keys: list[str], seeds: list[str]) -> None:
     for seed in seeds:
         a, b = merged[f"{seed}_a"], merged[f"{seed}_b"]
-        differ = ~((a == b) | (a.isna() & b.isna()))
+        # A replicate that never ran (its run stopped first) has no seeds to compare.
+        differ = a.notna() & b.notna() & (a != b)
         if differ.any():
             row = merged[differ].iloc[0]
             raise PairingError(
@@ -365,7 +364,9 @@ def pair_replicates(
             if row[f"status_{side}"] != "completed":
                 why = row.get(f"reason_{side}", "")
                 why = "" if not isinstance(why, str) else why
-                parts.append(f"{side.upper()} {row[f'status_{side}']}" + (f": {why}" if why else ""))
+                parts.append(
+                    f"{side.upper()} {row[f'status_{side}']}" + (f": {why}" if why else "")
+                )
         reasons.append("; ".join(parts))
     excluded["reason"] = pd.Series(reasons, dtype=object)
     return PairedReplicates(pairs, excluded)
@@ -403,11 +404,17 @@ def ratio_summary(
     if missing:
         raise KeyError(f"the pairs lack the columns {missing}; they have {list(pairs.columns)}")
     rows = []
-    groups = pairs.groupby(list(condition), sort=False, dropna=False) if condition else [((), pairs)]
+    groups = (
+        pairs.groupby(list(condition), sort=False, dropna=False) if condition else [((), pairs)]
+    )
     for key, group in groups:
         key = key if isinstance(key, tuple) else (key,)
         stats = ratio_statistics(
-            group[columns[0]].to_numpy(), group[columns[1]].to_numpy(), confidence, n_resamples, seed
+            group[columns[0]].to_numpy(),
+            group[columns[1]].to_numpy(),
+            confidence,
+            n_resamples,
+            seed,
         )
         row = dict(zip(condition, key, strict=True))
         row.update({name: getattr(stats, name) for name in SUMMARY_COLUMNS})

@@ -1,0 +1,180 @@
+"""The forest plot of paired comparisons: one row per condition, one panel per comparison
+(A-S / plain adaptive, A-S / matched adaptive, A-S / PD, ...), the median paired ratio as a
+point, its 95 % interval as a bar, a line at 1 (no difference) on a log-scaled ratio axis.
+
+Drawn from :func:`prr_experiments.reports.statistics.ratio_summary` frames; no statistics are
+computed here.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import matplotlib
+
+# Reports are written without a display (sweep callbacks, CI): never pick an interactive
+# backend.
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
+
+from prr_experiments.io import write_figure  # noqa: E402
+from prr_experiments.reports.render import Figure  # noqa: E402
+
+#: Colour of a row whose interval excludes 1 (a difference), and of the others.
+DIFFERS_COLOUR = "tab:red"
+SAME_COLOUR = "tab:gray"
+PLAIN = FuncFormatter(lambda value, _: f"{value:g}")
+#: The column of a summary frame that names its condition (one label per row).
+CONDITION = "condition"
+
+
+def with_condition_label(summary: pd.DataFrame, columns: Sequence[str]) -> pd.DataFrame:
+    """``summary`` with a :data:`CONDITION` column: its condition columns as one label,
+    ``key=value`` joined by ``", "`` (``cfg.`` dropped: ``disturbance.name=step``).
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        A :func:`.statistics.ratio_summary` frame.
+    columns : sequence of str
+        Its condition columns.
+    """
+    labels = summary[list(columns)].apply(
+        lambda row: ", ".join(f"{key.removeprefix('cfg.')}={row[key]}" for key in columns),
+        axis=1,
+    )
+    return summary.assign(**{CONDITION: labels.astype(str) if len(summary) else []})
+
+
+def forest_axes(
+    figure: plt.Figure,
+    comparisons: Mapping[str, pd.DataFrame],
+    conditions: Sequence[str],
+) -> list[plt.Axes]:
+    """Draw the panels of the forest plot into ``figure``.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        An empty figure.
+    comparisons : mapping of str to pandas.DataFrame
+        Panel title (e.g. ``"A-S / plain adaptive"``) to its summary: one row per condition
+        with :data:`CONDITION` (the row's label) and ``median_ratio``, ``ci_low``,
+        ``ci_high``, ``differs`` (as :func:`.statistics.ratio_summary` makes them, with the
+        condition columns joined into one label). Conditions missing from a panel, or with
+        an undefined ratio, are left empty there and say ``n/a``.
+    conditions : sequence of str
+        The rows, top to bottom; shared by every panel.
+
+    Returns
+    -------
+    list of matplotlib.axes.Axes
+        One per comparison, in the mapping's order. Each has one ``errorbar`` container per
+        drawn condition, labelled with the condition, its y position the condition's row.
+
+    Raises
+    ------
+    ValueError
+        If there is no comparison or no condition, a label repeats, or a summary names a
+        condition that is not in ``conditions``.
+    """
+    if not comparisons or not conditions:
+        raise ValueError(
+            f"a forest plot needs at least one comparison and one condition, not "
+            f"{len(comparisons)} and {len(conditions)}"
+        )
+    if len(set(conditions)) != len(conditions):
+        raise ValueError(f"conditions = {list(conditions)} is not allowed: a label repeats")
+    rows = {label: index for index, label in enumerate(conditions)}
+    # One ratio scale for every panel: the comparisons read against each other.
+    axes = figure.subplots(1, len(comparisons), sharex=True, sharey=True, squeeze=False)[0]
+    for ax, (title, summary) in zip(axes, comparisons.items(), strict=True):
+        unknown = sorted(set(summary[CONDITION]) - set(rows))
+        if unknown:
+            raise ValueError(
+                f"comparison {title!r} has conditions {unknown} that are not rows of the plot; "
+                f"rows: {list(conditions)}"
+            )
+        for _, row in summary.iterrows():
+            y = rows[row[CONDITION]]
+            median, low, high = row["median_ratio"], row["ci_low"], row["ci_high"]
+            if not (isinstance(median, float) and math.isfinite(median) and median > 0):
+                ax.text(1.0, y, "n/a", ha="center", va="center", fontsize=8, color=SAME_COLOUR)
+                continue
+            differs = bool(row["differs"])
+            has_interval = math.isfinite(low) and math.isfinite(high)
+            error = [[median - low], [high - median]] if has_interval else None
+            ax.errorbar(
+                [median],
+                [y],
+                xerr=error,
+                fmt="o",
+                mfc=DIFFERS_COLOUR if differs else "white",
+                color=DIFFERS_COLOUR if differs else SAME_COLOUR,
+                capsize=3,
+                label=row[CONDITION],
+            )
+        for missing in set(rows) - set(summary[CONDITION]):
+            ax.text(
+                1.0, rows[missing], "n/a", ha="center", va="center", fontsize=8, color=SAME_COLOUR
+            )
+        ax.axvline(1.0, color="k", lw=0.8, ls=":")
+        ax.set_xscale("log")
+        # Ratios as plain numbers at 1, 2, 5 per decade (0.5, 1, 2), not powers of ten.
+        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        ax.xaxis.set_major_formatter(PLAIN)
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("median paired ratio (below 1: first better)")
+        ax.grid(axis="x", which="both", alpha=0.3)
+    first = axes[0]
+    first.set_yticks(range(len(conditions)), labels=list(conditions))
+    first.set_ylim(len(conditions) - 0.5, -0.5)  # the first condition at the top
+    return list(axes)
+
+
+def plot_forest(
+    comparisons: Mapping[str, pd.DataFrame],
+    conditions: Sequence[str],
+    report_dir: Path,
+    name: str = "forest.png",
+    metric: str | None = None,
+) -> Figure:
+    """Write the forest plot to ``report_dir / name``.
+
+    Parameters
+    ----------
+    comparisons, conditions
+        As :func:`forest_axes`.
+    report_dir : pathlib.Path
+        The report folder.
+    name : str
+        The PNG file name.
+    metric : str or None
+        The metric compared, shown in the title.
+
+    Returns
+    -------
+    Figure
+        The written file, relative to ``report_dir``, with a caption that says how to read it.
+    """
+    height = 1.2 + 0.32 * len(conditions)
+    figure = plt.figure(figsize=(3.2 * len(comparisons) + 2.5, height), layout="constrained")
+    forest_axes(figure, comparisons, conditions)
+    figure.suptitle(
+        (f"{metric}: " if metric else "")
+        + "median paired ratio, 95 % bootstrap interval; filled red: the interval excludes 1",
+        fontsize=10,
+    )
+    write_figure(Path(report_dir) / name, figure)
+    plt.close(figure)
+    caption = (
+        "Forest plot: per condition, the median paired ratio (point) and its 95 % bootstrap "
+        "interval (bar); below 1 the first controller has the smaller error; filled red rows "
+        "differ (the interval excludes 1)."
+    )
+    return Figure(name, caption)

@@ -1,0 +1,91 @@
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.container import ErrorbarContainer
+
+from prr_experiments.reports.forest import (
+    CONDITION,
+    DIFFERS_COLOUR,
+    forest_axes,
+    plot_forest,
+    with_condition_label,
+)
+
+CONDITIONS = ["nominal", "step leg 1", "lugre unequal", "delay 1 sample"]
+
+
+def _summary(rows):
+    return pd.DataFrame(rows, columns=[CONDITION, "median_ratio", "ci_low", "ci_high", "differs"])
+
+
+COMPARISONS = {
+    "A-S / adaptive": _summary(
+        [
+            # Not in the plot's order: rows are placed by label.
+            ("step leg 1", 0.7, 0.6, 0.8, True),
+            ("nominal", 0.97, 0.9, 1.05, False),
+            ("lugre unequal", 1.3, 1.1, 1.6, True),
+            ("delay 1 sample", 1.0, math.nan, math.nan, False),
+        ]
+    ),
+    "A-S / PD": _summary(
+        [
+            ("nominal", 2.0, 1.5, 2.5, True),
+            ("step leg 1", math.nan, math.nan, math.nan, False),
+            ("lugre unequal", 0.9, 0.7, 1.2, False),
+        ]
+    ),
+}
+
+
+def _bars(ax):
+    return [c for c in ax.containers if isinstance(c, ErrorbarContainer)]
+
+
+def test_one_row_per_condition_in_order_with_intervals_and_marks():
+    figure = plt.figure()
+    left, right = forest_axes(figure, COMPARISONS, CONDITIONS)
+    assert [t.get_text() for t in left.get_yticklabels()] == CONDITIONS
+    assert left.get_ylim() == (3.5, -0.5)  # the first condition at the top
+    for ax, title in zip((left, right), COMPARISONS, strict=True):
+        assert ax.get_title() == title and ax.get_xscale() == "log"
+        assert any(np.allclose(line.get_xdata(), 1.0) for line in ax.get_lines())
+    # Each drawn row: its point at (median, row) and its bar from ci_low to ci_high.
+    drawn = {c.get_label(): c for c in _bars(left)}
+    assert sorted(drawn) == sorted(CONDITIONS)
+    step = drawn["step leg 1"]
+    point = step.lines[0]
+    assert (point.get_xdata()[0], point.get_ydata()[0]) == (0.7, 1)
+    (segment,) = step.lines[2][0].get_segments()
+    assert np.allclose(segment, [[0.6, 1], [0.8, 1]])
+    assert point.get_markerfacecolor() == DIFFERS_COLOUR
+    assert drawn["nominal"].lines[0].get_markerfacecolor() == "white"
+    assert drawn["delay 1 sample"].has_xerr is False  # no interval: the point alone
+    # The PD panel draws 2 rows; its undefined and missing rows say n/a.
+    assert sorted(c.get_label() for c in _bars(right)) == ["lugre unequal", "nominal"]
+    na_rows = sorted(t.get_position()[1] for t in right.texts if t.get_text() == "n/a")
+    assert na_rows == [1, 3]
+    plt.close(figure)
+
+
+def test_writes_a_png(tmp_path):
+    figure = plot_forest(COMPARISONS, CONDITIONS, tmp_path, metric="position_err_rms_mm")
+    assert figure.path == "forest.png" and "95 %" in figure.caption
+    assert (tmp_path / "forest.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_refuses_conditions_that_are_not_rows():
+    with pytest.raises(ValueError, match=r"'A-S / PD' has conditions \['nominal'\] that are not"):
+        forest_axes(plt.figure(), {"A-S / PD": COMPARISONS["A-S / PD"].iloc[:1]}, ["other"])
+    with pytest.raises(ValueError, match="a label repeats"):
+        forest_axes(plt.figure(), COMPARISONS, ["nominal", "nominal"])
+    plt.close("all")
+
+
+def test_condition_label_from_columns():
+    summary = pd.DataFrame({"cfg.disturbance.name": ["step"], "cfg.payload.mass": [0.5]})
+    labelled = with_condition_label(summary, ["cfg.disturbance.name", "cfg.payload.mass"])
+    assert labelled[CONDITION].tolist() == ["disturbance.name=step, payload.mass=0.5"]
