@@ -131,12 +131,19 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--report", type=Path, default=None, help="report folder for tuned.json")
     parser.add_argument("overrides", nargs="*", help="prr-run overrides, e.g. payload=one_kg")
+    # Imported here: the multi-condition mode's modules import this one's gain sampling.
+    from prr_experiments.cli import tune_conditions
+
+    tune_conditions.add_arguments(parser)
     args = parser.parse_args(argv)
     if args.trials < 1:
         parser.error(f"--trials = {args.trials} is not allowed: at least 1")
     if args.storage.startswith("sqlite:///"):
         Path(args.storage.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
+    if tune_conditions.wanted(args):
+        tune_conditions.run(args, parser)
+        return
     study = tune(
         args.controller,
         args.trials,
