@@ -89,3 +89,31 @@ def test_condition_label_from_columns():
     summary = pd.DataFrame({"cfg.disturbance.name": ["step"], "cfg.payload.mass": [0.5]})
     labelled = with_condition_label(summary, ["cfg.disturbance.name", "cfg.payload.mass"])
     assert labelled[CONDITION].tolist() == ["disturbance.name=step, payload.mass=0.5"]
+
+
+def test_draws_what_ratio_summary_computes(tmp_path):
+    from prr_experiments.reports.statistics import ratio_summary
+
+    rng = np.random.default_rng(5)
+    pairs = pd.DataFrame(
+        {"cfg.disturbance.name": np.repeat(["none", "step", "single"], [20, 20, 1])}
+    )
+    pairs["err_b"] = rng.lognormal(0.0, 0.3, len(pairs))
+    pairs["err_a"] = pairs["err_b"] * rng.lognormal(0.0, 0.2, len(pairs))
+    pairs.loc[pairs["cfg.disturbance.name"] == "step", "err_a"] *= 0.5
+    summary = with_condition_label(
+        ratio_summary(pairs, "err", ["cfg.disturbance.name"]), ["cfg.disturbance.name"]
+    )
+    labels = summary[CONDITION].tolist()
+    figure = plt.figure()
+    (ax,) = forest_axes(figure, {"A / B": summary}, labels)
+    drawn = {c.get_label(): c for c in _bars(ax)}
+    step = summary.set_index(CONDITION).loc["disturbance.name=step"]
+    assert (
+        step["differs"]
+        and drawn["disturbance.name=step"].lines[0].get_xdata()[0] == (step["median_ratio"])
+    )
+    (segment,) = drawn["disturbance.name=step"].lines[2][0].get_segments()
+    assert np.allclose(segment[:, 0], [step["ci_low"], step["ci_high"]])
+    assert drawn["disturbance.name=single"].has_xerr is False  # one pair: no interval
+    plt.close(figure)
