@@ -11,6 +11,7 @@ gives every controller the same ``--trials`` and ``--seed``; both are recorded).
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import math
@@ -19,8 +20,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import optuna
+from omegaconf import DictConfig, OmegaConf
 
-from prr_experiments.cli.tune import PENALTY, gain_overrides
+from prr_experiments.cli.overrides import COMPOSITION_ERRORS, check_overrides, explain
+from prr_experiments.cli.tune import PENALTY
 from prr_experiments.config.build import ConfigError
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.io import write_json
@@ -73,16 +76,43 @@ class ConditionResult:
     metrics: dict
 
 
-def run_condition(overrides: Sequence[str], objective: str) -> ConditionResult:
-    """Run ``prr-run``'s experiment for ``overrides`` and read its replicates.
+def compose(overrides: Sequence[str], label: str) -> DictConfig:
+    """The config ``prr-run`` would compose from ``overrides``, checked as it checks them.
+
+    Raises
+    ------
+    ConditionError
+        Naming the condition ``label`` and what is wrong, if the overrides are bad input.
+    """
+    problem = check_overrides(list(overrides))
+    if problem is None:
+        try:
+            return load_config(list(overrides))
+        except COMPOSITION_ERRORS as error:
+            problem = explain(error)
+    raise ConditionError(f"condition {label} is not allowed: {problem}")
+
+
+def with_gains(config: DictConfig, gains: dict[str, float]) -> DictConfig:
+    """A copy of ``config`` with the controller's gains set to ``gains``: the config that
+    composing it again with ``controller.<gain>=<value>`` overrides gives, without paying for
+    a Hydra composition per trial and condition (it costs several times a paper run)."""
+    config = copy.deepcopy(config)
+    for gain, value in gains.items():
+        OmegaConf.update(config, f"controller.{gain}", float(value), merge=False)
+    return config
+
+
+def run_condition(config: DictConfig, objective: str) -> ConditionResult:
+    """Run ``prr-run``'s experiment for ``config`` and read its replicates.
 
     Raises
     ------
     ConfigError
-        If the overrides are bad input (from :func:`~prr_experiments.experiment.load_config`
-        or the config checks).
+        If the config is bad input (the checks of
+        :func:`~prr_experiments.experiment.run_experiment`).
     """
-    outcome = run_experiment(load_config(list(overrides)))
+    outcome = run_experiment(config)
     replicates = outcome.replicate_metrics or [outcome.metrics]
     failed = [row for row in replicates if row["status"] != "completed"]
     if failed:
@@ -113,7 +143,7 @@ def reference_errors(
     for index, condition in enumerate(conditions):
         label = condition_label(index, condition)
         try:
-            result = run_condition([*condition, *reference], objective)
+            result = run_condition(compose([*condition, *reference], label), objective)
         except ConfigError as error:
             raise ConditionError(f"condition {label} is not allowed: {error}") from error
         if result.status != "completed":
@@ -134,6 +164,14 @@ def _largest_magnitude(values: list[float]) -> float:
     return max(values, key=abs)
 
 
+def sample_gains(controller: str, trial: optuna.Trial) -> dict[str, float]:
+    """The trial's gains, log-uniform in the controller's search ranges."""
+    return {
+        name: trial.suggest_float(name, low, high, log=True)
+        for name, (low, high) in SEARCH_SPACES[controller].items()
+    }
+
+
 def make_objective(
     controller: str,
     conditions: list[list[str]],
@@ -142,14 +180,21 @@ def make_objective(
     torque_limit: float,
 ):
     """The Optuna objective: the mean normalized error over ``conditions``, with the torque
-    excess over every condition and replicate as the constraint (feasible when <= 0)."""
+    excess over every condition and replicate as the constraint (feasible when <= 0).
+
+    Each condition is composed once here (a bad one raises :class:`ConditionError` before
+    any trial); a trial sets its gains on copies."""
+    bases = [
+        compose([*condition, f"controller={controller}"], condition_label(index, condition))
+        for index, condition in enumerate(conditions)
+    ]
 
     def evaluate(trial: optuna.Trial) -> float:
-        gains = gain_overrides(controller, trial)
+        gains = sample_gains(controller, trial)
         results = []
-        for index, condition in enumerate(conditions):
+        for index, (condition, base) in enumerate(zip(conditions, bases, strict=True)):
             try:
-                result = run_condition([*condition, f"controller={controller}", *gains], objective)
+                result = run_condition(with_gains(base, gains), objective)
             except ConfigError as error:
                 result = ConditionResult("invalid_config", str(error), [], math.inf, {})
             if result.status != "completed":

@@ -16,6 +16,11 @@ from prr_experiments.cli.tune import main
             "training condition",
         ),
         (
+            ["--condition", "payload=none", "--condition", "sim.replicate=3"],
+            "prr-tune: error: condition #1 (sim.replicate=3) is not allowed: sim.replicate is "
+            "not a key",
+        ),
+        (
             ["--condition", "payload=none", "--objective", "speed"],
             "prr-tune: error: objective = 'speed' is not allowed; allowed: ['x_err_max_mm'",
         ),
