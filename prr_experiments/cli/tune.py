@@ -24,6 +24,7 @@ import optuna
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.io import write_json
 from prr_experiments.search_spaces import SEARCH_SPACES
+from prr_experiments.tuning.sampling import reseed
 
 PENALTY = 1e6
 
@@ -76,10 +77,11 @@ def tune(
         )
     overrides = list(overrides or [])
     name = study_name or f"{controller}-{objective}-{torque_limit:g}Nm-" + "-".join(overrides)
-    sampler = optuna.samplers.TPESampler(seed=seed)
     study = optuna.create_study(
-        study_name=name, storage=storage, sampler=sampler, direction="minimize", load_if_exists=True
+        study_name=name, storage=storage, direction="minimize", load_if_exists=True
     )
+    # A resumed study must draw new points, not repeat the first session's.
+    reseed(study, seed)
     study.set_user_attr("controller", controller)
     study.set_user_attr("overrides", overrides)
     study.set_user_attr("objective", objective)

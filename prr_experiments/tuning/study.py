@@ -35,6 +35,7 @@ from prr_experiments.tuning.objective import (
     mean_normalized_error,
     normalized_errors,
 )
+from prr_experiments.tuning.sampling import reseed
 
 #: The reference controller's overrides, unless another is given: PD at its documented gains
 #: (no estimator, no adaptation: the same denominator whatever is tuned).
@@ -306,12 +307,9 @@ def tune_conditions(
     reference = list(reference)
     name = name or study_name(controller, conditions, reference, objective, torque_limit, label)
     study = optuna.create_study(
-        study_name=name,
-        storage=storage,
-        sampler=optuna.samplers.TPESampler(seed=seed),
-        direction="minimize",
-        load_if_exists=True,
+        study_name=name, storage=storage, direction="minimize", load_if_exists=True
     )
+    reseed(study, seed)
     expected = {
         "controller": controller,
         "conditions": conditions,

@@ -23,6 +23,9 @@ def test_tuning_respects_the_torque_limit_resumes_and_records(tmp_path):
     # Same storage and name: the study resumes.
     resumed = tune("pd", trials=2, storage=storage, study_name="pd-test", torque_limit=25.0)
     assert len(resumed.trials) == 6
+    # ... with new points, not the first session's again (its sampler stream is another).
+    first = [t.params for t in resumed.trials[:4]]
+    assert all(t.params not in first for t in resumed.trials[4:])
     assert len(optuna.load_study(study_name="pd-test", storage=storage).trials) == 6
     path = record(tmp_path, resumed, best_feasible(resumed))
     entry = json.loads(path.read_text())["pd"]

@@ -72,6 +72,8 @@ def test_objective_is_the_mean_normalized_error_and_the_study_resumes(tmp_path, 
     main([*arguments, "--trials", "2", "--torque-limit", "40"])
     resumed = optuna.load_study(study_name="pd-two", storage=storage)
     assert len(resumed.trials) == 5
+    first = [t.params for t in resumed.trials[:3]]
+    assert all(t.params not in first for t in resumed.trials[3:])  # new points, not repeats
     assert resumed.user_attrs["reference_errors"] == references
     assert json.loads((tmp_path / "tuned.json").read_text())["pd"]["trials"] == 5
     # Resuming it with other conditions is refused.
