@@ -402,7 +402,7 @@ def ratio_summary(
     columns = [f"{metric}_a", f"{metric}_b"]
     missing = [c for c in [*condition, *columns] if c not in pairs]
     if missing:
-        raise KeyError(f"the pairs lack the columns {missing}; they have {list(pairs.columns)}")
+        raise ValueError(f"the pairs lack the columns {missing}; they have {list(pairs.columns)}")
     rows = []
     groups = (
         pairs.groupby(list(condition), sort=False, dropna=False) if condition else [((), pairs)]

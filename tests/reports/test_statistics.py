@@ -94,6 +94,8 @@ def test_degenerate_inputs_give_nan_and_a_reason(a, b, reason):
 def test_mismatched_arrays_are_refused():
     with pytest.raises(ValueError, match=r"same length \(pairs\), not shapes \(2,\) and \(3,\)"):
         ratio_statistics(np.ones(2), np.ones(3))
+    with pytest.raises(ValueError, match=r"the pairs lack the columns \[.err_a.\]"):
+        ratio_summary(pd.DataFrame({"err_b": [1.0]}), "err", [])
 
 
 def _rows(rng):
