@@ -133,7 +133,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--report", type=Path, default=None, help="report folder for tuned.json")
     parser.add_argument("overrides", nargs="*", help="prr-run overrides, e.g. payload=one_kg")
-    # Imported here: the multi-condition mode's modules import this one's gain sampling.
+    # Imported here: the multi-condition mode's modules import this one's PENALTY.
     from prr_experiments.cli import tune_conditions
 
     tune_conditions.add_arguments(parser)
