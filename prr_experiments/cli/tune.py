@@ -25,6 +25,7 @@ import optuna
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.io import write_json
 from prr_experiments.search_spaces import SEARCH_SPACES
+from prr_experiments.tuning.sampling import reseed
 
 PENALTY = 1e6
 
@@ -79,10 +80,11 @@ def tune(
         )
     overrides = list(overrides or [])
     name = study_name or f"{controller}-{objective}-{torque_limit:g}Nm-" + "-".join(overrides)
-    sampler = optuna.samplers.TPESampler(seed=seed)
     study = optuna.create_study(
-        study_name=name, storage=storage, sampler=sampler, direction="minimize", load_if_exists=True
+        study_name=name, storage=storage, direction="minimize", load_if_exists=True
     )
+    # A resumed study must draw new points, not repeat the first session's.
+    reseed(study, seed)
     study.set_user_attr("controller", controller)
     study.set_user_attr("overrides", overrides)
     study.set_user_attr("objective", objective)
@@ -144,12 +146,19 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--report", type=Path, default=None, help="report folder for tuned.json")
     parser.add_argument("overrides", nargs="*", help="prr-run overrides, e.g. payload=one_kg")
+    # Imported here: the multi-condition mode's modules import this one's PENALTY.
+    from prr_experiments.cli import tune_conditions
+
+    tune_conditions.add_arguments(parser)
     args = parser.parse_args(argv)
     if args.trials < 1:
         parser.error(f"--trials = {args.trials} is not allowed: at least 1")
     if args.storage.startswith("sqlite:///"):
         Path(args.storage.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
+    if tune_conditions.wanted(args):
+        tune_conditions.run(args, parser)
+        return
     study = tune(
         args.controller,
         args.trials,
