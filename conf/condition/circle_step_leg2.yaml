@@ -11,3 +11,5 @@ disturbance:
   legs: [0.0, 1.0, 0.0]
   magnitude: 16.0
   start_time: 0.1
+output:
+  timeseries: true  # the report's time series of each leg under A-S and its partners

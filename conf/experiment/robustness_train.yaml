@@ -1,7 +1,9 @@
 # @package _global_
 # The robustness study's training conditions (SPEC 14; issue 13): what prr-tune tunes on.
 #   prr-tune --controller as --experiment robustness_train ...
-#   prr-run --multirun experiment=robustness_train hydra/launcher=joblib   (the arms on them)
+#   prr-run --multirun experiment=robustness_train arm=as_paper,adaptive_paper,pd_default
+#     hydra/launcher=joblib   (controllers on them; the preset sweeps only the conditions, so
+#     that prr-tune can use it as its training set)
 # Eight conditions on the paper move at 0.2x speed; each condition preset
 # (conf/condition/train_*.yaml) states its effect and magnitude. Every run has realistic
 # measurement noise (1 um, 0.1 mm/s rms) and 5 replicates (sensor seeds 0-4), and the
@@ -22,4 +24,3 @@ hydra:
   sweeper:
     params:
       condition: train_nominal,train_step_leg1,train_step_all,train_coulomb_unequal,train_platform_mass,train_lag,train_sensing,train_payload_1kg
-      arm: as_paper,adaptive_paper,matched_paper,pd_default

@@ -54,6 +54,7 @@ from prr_experiments.reports.load import (
     read_tuned,
 )
 from prr_experiments.reports.render import Section, render_html, render_markdown
+from prr_experiments.reports.robustness import StudyError, write_robustness_report
 
 EXIT_BROKEN_RUNS = 3
 EXIT_NO_REPORT = 2
@@ -227,8 +228,16 @@ def _broken_section(broken: tuple[BrokenRun, ...]) -> Section:
     )
 
 
+def is_study(runs: pd.DataFrame) -> bool:
+    """Whether a sweep's runs are a study's (labelled by ``study.arm``)."""
+    return "cfg.study.arm" in runs and bool(runs["cfg.study.arm"].notna().any())
+
+
 def write_sweep_report(
-    sweep_dir: Path, name: str | None = None, out_root: Path = Path("reports")
+    sweep_dir: Path,
+    name: str | None = None,
+    out_root: Path = Path("reports"),
+    train_dir: Path | None = None,
 ) -> WrittenReport:
     """Build ``<out_root>/<name>/`` from ``sweep_dir``.
 
@@ -240,6 +249,9 @@ def write_sweep_report(
         The report's name; ``sweep-<sweep dir name>`` when None.
     out_root : pathlib.Path
         The parent of the report folder.
+    train_dir : pathlib.Path or None
+        A study only: the same arms on the training conditions, reported beside the held-out
+        ones (:mod:`prr_experiments.reports.robustness`).
 
     Returns
     -------
@@ -256,6 +268,10 @@ def write_sweep_report(
     sweep_dir = Path(sweep_dir)
     sweep = collect(sweep_dir)
     name = name or f"sweep-{sweep_dir.name}"
+    if is_study(sweep.runs):
+        # A study's runs carry condition and arm labels: the paired robustness report.
+        folder = write_robustness_report(sweep_dir, train_dir, name, Path(out_root))
+        return WrittenReport(folder, sweep.broken)
     report_dir = Path(out_root) / name
     tuned = read_tuned(report_dir / TUNED_FILE)
     report_dir.mkdir(parents=True, exist_ok=True)
@@ -297,10 +313,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("sweep_dir", type=Path, help="a sweep directory (outputs/sweeps/<time>)")
     parser.add_argument("--name", help="report name (default: sweep-<sweep dir name>)")
     parser.add_argument("--out-root", type=Path, default=Path("reports"), help="parent folder")
+    parser.add_argument(
+        "--train",
+        type=Path,
+        help="a study only: the sweep of the same arms on the training conditions",
+    )
     args = parser.parse_args(argv)
     try:
-        report = write_sweep_report(args.sweep_dir, args.name, args.out_root)
-    except (SweepDirError, TunedResultsError) as error:
+        report = write_sweep_report(args.sweep_dir, args.name, args.out_root, args.train)
+    except (SweepDirError, TunedResultsError, StudyError) as error:
         print(f"prr-report: error: {error}", file=sys.stderr)
         return EXIT_NO_REPORT
     print(
