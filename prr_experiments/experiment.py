@@ -25,6 +25,11 @@ from prr_experiments.config.build import (
 from prr_experiments.config.checks import plain, shown
 from prr_experiments.config.schema import defaults_of
 from prr_experiments.control import Controller
+from prr_experiments.control.decomposition import (
+    applied_gain_metrics,
+    decomposition_metrics,
+    feedback_parts,
+)
 from prr_experiments.control.model_error import controller_model
 from prr_experiments.metrics import replicate_summary, run_metrics
 from prr_experiments.robot import PRRRobot
@@ -141,21 +146,40 @@ def _unusable_trajectory(cfg: DictConfig, error: Exception) -> str:
     )
 
 
+def _measured(controller: Controller, result: SimulationResult, references) -> dict:
+    """:func:`run_metrics` plus, for a completed run of the printed adaptive law, the RMS of
+    its feedback's parts (:mod:`prr_experiments.control.decomposition`)."""
+    metrics = run_metrics(result)
+    if result.ok:
+        parts = feedback_parts(controller, result, references)
+        if parts is not None:
+            metrics.update(decomposition_metrics(parts))
+    return metrics
+
+
 def run_experiment(cfg: DictConfig) -> ExperimentOutcome:
-    """Build, simulate and measure one experiment. Simulation failures are a run status."""
+    """Build, simulate and measure one experiment. Simulation failures are a run status.
+
+    The metrics end with the gains the controller applied (``applied_*``: for
+    ``adaptive_matched`` the derived ones).
+    """
     built = build_experiment(cfg)
+    references = built.setup.reference_array
+    gains = applied_gain_metrics(built.controller)
     if built.settings.replicates == 1:
         result = execute(built.setup)
-        return ExperimentOutcome(result, run_metrics(result), built)
+        metrics = _measured(built.controller, result, references)
+        return ExperimentOutcome(result, {**metrics, **gains}, built)
     results = execute_replicates(built.setup)
     per_replicate = []
     for replicate, result in zip(built.setup.replicates, results, strict=True):
-        row = {"replicate": replicate.index, **replicate.seeds, **run_metrics(result)}
+        measured = _measured(replicate.controller, result, references)
+        row = {"replicate": replicate.index, **replicate.seeds, **measured}
         if cfg.mismatch.get("random"):
             row["mismatch_seed"] = int(cfg.mismatch.seed) + replicate.index
         per_replicate.append(row)
     metrics = replicate_summary(per_replicate)
-    return ExperimentOutcome(results[0], metrics, built, results, per_replicate)
+    return ExperimentOutcome(results[0], {**metrics, **gains}, built, results, per_replicate)
 
 
 def load_config(

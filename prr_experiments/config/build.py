@@ -31,6 +31,7 @@ from prr_experiments.control import (
     Controller,
     EstimatorSettings,
     adaptive_controller,
+    adaptive_matched_controller,
     as_controller,
     pd_controller,
 )
@@ -569,7 +570,7 @@ def build_controller(
             torque_limit=torque_limit,
             theta_nominal=theta_nominal,
         )
-    if not issubclass(kind, schema.ASConfig | schema.AdaptiveConfig):
+    if not issubclass(kind, schema.ASConfig | schema.AdaptiveConfig | schema.AdaptiveMatchedConfig):
         raise ConfigError(
             f"controller {controller.name!r} has the schema {kind.__name__}, which is not a "
             f"controller; allowed: {list(schema.OPTION_SCHEMAS['controller'])}"
@@ -589,6 +590,11 @@ def build_controller(
     )
     if issubclass(kind, schema.AdaptiveConfig):
         return adaptive_controller(model, **common)
+    if issubclass(kind, schema.AdaptiveMatchedConfig):
+        # The A-S gains it is matched to; the matched K_r' and Lambda' are derived from them.
+        return adaptive_matched_controller(
+            model, Gamma=_gain("Gamma", controller.Gamma, "s", allow_zero=True), **common
+        )
     return as_controller(
         model,
         Gamma=_gain("Gamma", controller.Gamma, "s", allow_zero=True),

@@ -27,7 +27,12 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
 
 from prr_experiments import trajectories as tr
-from prr_experiments.control import EstimatorSettings, as_controller, pd_controller
+from prr_experiments.control import (
+    EstimatorSettings,
+    adaptive_matched_controller,
+    as_controller,
+    pd_controller,
+)
 from prr_experiments.control.model_error import ModelError
 from prr_experiments.robot import RobotGeometry, RobotParameters
 from prr_experiments.robot.model import PRRRobot
@@ -64,6 +69,7 @@ _ROBOT = defaults_of(PRRRobot)
 _PAYLOAD = defaults_of(PayloadSettings)
 _PD = defaults_of(pd_controller)
 _AS = defaults_of(as_controller)
+_MATCHED = defaults_of(adaptive_matched_controller)
 _ESTIMATOR = defaults_of(EstimatorSettings)
 _SIM = defaults_of(SimSettings)
 _SENSOR = defaults_of(SensorSettings)
@@ -206,6 +212,20 @@ class AdaptiveConfig(ControllerConfig):
     K_e: float = _AS["K_e"]
     Lambda: float = _AS["Lambda"]
     K_C: float = _AS["K_C"]
+
+
+@dataclass
+class AdaptiveMatchedConfig(ControllerConfig):
+    """Plain adaptive control with the e_dot and e gains of the A-S controller of these A-S
+    gains: K_r' = K_r (1 + Gamma) + (K_r Lambda + K_e) Gamma K_C, Lambda' = K_r Lambda / K_r',
+    K_e' = K_e (issue 16; the derived gains are in metrics.json as applied_*)."""
+
+    name: str = "adaptive_matched"
+    K_r: float = _MATCHED["K_r"]  # N s/m, of the A-S controller matched
+    K_e: float = _MATCHED["K_e"]  # N/m
+    Gamma: float = _MATCHED["Gamma"]  # s
+    Lambda: float = _MATCHED["Lambda"]  # 1/s
+    K_C: float = _MATCHED["K_C"]
 
 
 @dataclass
@@ -472,7 +492,12 @@ OPTION_SCHEMAS: dict[str, dict[str, type]] = {
         "circle": CircleConfig,
         "multisine": MultiSineConfig,
     },
-    "controller": {"as": ASConfig, "adaptive": AdaptiveConfig, "pd": PDConfig},
+    "controller": {
+        "as": ASConfig,
+        "adaptive": AdaptiveConfig,
+        "adaptive_matched": AdaptiveMatchedConfig,
+        "pd": PDConfig,
+    },
     "estimator": {"estimator": EstimatorConfig},
     "sim": {"sim": SimConfig},
     "friction": {

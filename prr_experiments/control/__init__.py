@@ -10,7 +10,10 @@ from prr_experiments.control.controllers import (
     Controller,
     EstimatorSettings,
     adaptive_controller,
+    adaptive_matched_controller,
     as_controller,
+    feedback_gains,
+    matched_adaptive_gains,
     pd_controller,
     regressor_column_rms,
 )
@@ -23,7 +26,10 @@ __all__ = [
     "ControllerState",
     "EstimatorSettings",
     "adaptive_controller",
+    "adaptive_matched_controller",
     "as_controller",
+    "feedback_gains",
+    "matched_adaptive_gains",
     "pd_controller",
     "regressor_column_rms",
 ]

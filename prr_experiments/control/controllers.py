@@ -229,10 +229,11 @@ def regressor_column_rms(
 
 @dataclass(frozen=True)
 class Controller:
-    """A sampled-data controller of the P-R-R robot (``kind`` is ``"pd"``, ``"as"`` or
-    ``"adaptive"``), immutable.
+    """A sampled-data controller of the P-R-R robot (``kind`` is ``"pd"``, ``"as"``,
+    ``"adaptive"`` or ``"adaptive_matched"``), immutable.
 
-    Build one with :func:`pd_controller`, :func:`as_controller` or :func:`adaptive_controller`.
+    Build one with :func:`pd_controller`, :func:`as_controller`, :func:`adaptive_controller` or
+    :func:`adaptive_matched_controller`.
     A run starts with ``state = controller.initial_state(home_pose)``; each sample calls
     ``controller.step(state, reference, q, q_dot)``, which updates ``state`` and returns that
     sample's :class:`~prr_experiments.control.records.ControlSignals` (``.torque``: the motor
@@ -511,6 +512,79 @@ def as_controller(
         ),
     )
     return Controller(kind, model, params, estimator)
+
+
+def matched_adaptive_gains(K_r, K_e, Gamma, Lambda, K_C) -> dict[str, np.ndarray]:
+    """Plain adaptive gains with the same ``e_dot`` and ``e`` feedback as A-S (issue 16).
+
+    Expanded, the printed A-S feedback ``-K_r r - K_e e*`` is
+
+        -[K_r (1 + Gamma) + (K_r Lambda + K_e) Gamma K_C] e_dot - (K_r Lambda + K_e) e
+            - (K_r Lambda + K_e) Gamma K_C (J_P(X_d) - J_P(X_hat)) X_d_dot,
+
+    and plain adaptive's is ``-K_r' e_dot - (K_r' Lambda' + K_e') e``. Equal ``e_dot`` and
+    ``e`` gains need
+
+        K_r' = K_r (1 + Gamma) + (K_r Lambda + K_e) Gamma K_C,
+        Lambda' = K_r Lambda / K_r',    K_e' = K_e.
+
+    The matched controller then differs from A-S only in the coupling term (the last one, which
+    depends on the pose error through the Jacobian difference), in the ``u`` inside
+    ``Y theta_hat`` and in the adaptation law.
+
+    Parameters
+    ----------
+    K_r, K_e, Gamma, Lambda, K_C : float or array_like, shape (3,)
+        The A-S gains (N s/m, N/m, s, 1/s, dimensionless). Every gain of this project is a
+        diagonal matrix (a scalar or one value per leg): the formula is applied leg by leg,
+        which is exact because diagonal matrices commute. It would not hold as written for
+        full matrices (``Lambda' = K_r' ^-1 K_r Lambda`` and the order of the products would
+        matter); :func:`_diagonal` refuses anything but a scalar or three values.
+
+    Returns
+    -------
+    dict
+        ``K_r``, ``K_e``, ``Lambda`` of the matched plain adaptive controller, each (3,).
+    """
+    K_r = _diagonal("K_r", K_r)
+    K_e = _diagonal("K_e", K_e)
+    Gamma = _diagonal("Gamma", Gamma, positive=False)
+    Lambda = _diagonal("Lambda", Lambda)
+    K_C = _diagonal("K_C", K_C)
+    matched_K_r = K_r * (1.0 + Gamma) + (K_r * Lambda + K_e) * Gamma * K_C
+    return {"K_r": matched_K_r, "K_e": K_e, "Lambda": K_r * Lambda / matched_K_r}
+
+
+def feedback_gains(params: ControllerParams) -> dict[str, np.ndarray]:
+    """The ``e_dot`` and ``e`` gains of an adaptive controller's feedback (printed law).
+
+    ``velocity = K_r (1 + Gamma) + (K_r Lambda + K_e) Gamma K_C`` (N s/m) and
+    ``position = K_r Lambda + K_e`` (N/m), each (3,): the gains that
+    :func:`matched_adaptive_gains` carries over to plain adaptive control.
+    """
+    sync = params.sync
+    position = sync.K_r * sync.Lambda + sync.K_e
+    velocity = sync.K_r * (1.0 + sync.Gamma) + position * sync.Gamma * sync.K_C
+    return {"velocity": velocity, "position": position}
+
+
+def adaptive_matched_controller(
+    model: PRRRobot, K_r=18.0, K_e=50.4, Gamma=1.03, Lambda=0.04, K_C=1.0, **kwargs
+) -> Controller:
+    """Plain adaptive control with the ``e_dot`` and ``e`` gains of the A-S controller of these
+    gains (:func:`matched_adaptive_gains`): the gain-matched ablation of issue 16.
+
+    The arguments are the A-S gains (defaults: the paper's); the controller runs plain
+    adaptive control (``Gamma = 0``) with ``K_r'``, ``Lambda'`` and ``K_e' = K_e``. ``K_C``
+    only scales the logged synchronization error, as for :func:`adaptive_controller`. The
+    other keywords are those of :func:`as_controller` (not ``variant``: the matching is derived
+    for the printed law).
+    """
+    for key in ("variant", "kind"):
+        if key in kwargs:
+            raise TypeError(f"adaptive_matched_controller has no {key!r}: it is plain adaptive")
+    matched = matched_adaptive_gains(K_r, K_e, Gamma, Lambda, K_C)
+    return as_controller(model, Gamma=0.0, K_C=K_C, kind="adaptive_matched", **matched, **kwargs)
 
 
 def adaptive_controller(model: PRRRobot, **kwargs) -> Controller:

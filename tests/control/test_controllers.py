@@ -5,8 +5,10 @@ from prr_experiments import trajectories as tr
 from prr_experiments.control import (
     EstimatorSettings,
     adaptive_controller,
+    adaptive_matched_controller,
     as_controller,
     estimation,
+    matched_adaptive_gains,
     pd_controller,
 )
 from prr_experiments.robot import PRRRobot
@@ -294,3 +296,80 @@ def test_filtered_difference_stability_limit(robot, filter_rate, gamma, stable):
     assert (result.status == "completed") == stable, result.reason
     if stable:
         assert np.max(np.abs(result.torque)) < 30.0
+
+
+def _feedback(controller, signals):
+    """The feedback part of a sample's force, ``-K_r r - K_e e*`` (N)."""
+    sync = controller.params.sync
+    return -sync.K_r * signals.sliding_variable - sync.K_e * signals.coupled_error
+
+
+@pytest.mark.parametrize("moving", [False, True])
+def test_matched_adaptive_has_the_e_dot_and_e_feedback_of_as(robot, moving):
+    """Issue 16: with the coupling term switched off (a resting reference, or the controller's
+    pose on the reference) and no adaptation, the matched plain adaptive controller's feedback
+    force equals A-S's at random states, to rounding."""
+    rng = np.random.default_rng(16)
+    gains = dict(K_r=[18.0, 30.0, 5.0], K_e=[50.4, 2e3, 7.0], Gamma=[1.03, 0.2, 3.0])
+    gains.update(Lambda=[0.04, 5.0, 120.0], K_C=[1.0, 0.5, 2.0])
+    off = EstimatorSettings(mode="none")
+    synchronized = as_controller(robot, estimator=off, **gains)
+    matched = adaptive_matched_controller(robot, estimator=off, **gains)
+    expected = matched_adaptive_gains(**gains)
+    np.testing.assert_array_equal(matched.params.sync.K_r, expected["K_r"])
+    np.testing.assert_array_equal(matched.params.sync.Lambda, expected["Lambda"])
+    np.testing.assert_array_equal(matched.params.sync.Gamma, np.zeros(3))
+    compared = 0
+    for _ in range(50):
+        pose_d = np.array([0.02, 0.01, np.deg2rad(30)]) + rng.uniform(-1, 1, 3) * [0.01, 0.01, 0.3]
+        rate_d = rng.normal(size=3) * [0.3, 0.3, 10.0] if moving else np.zeros(3)
+        reference = np.concatenate([pose_d, rate_d, rng.normal(size=3) * [50, 50, 2000]])
+        # Moving: the controller's pose is the reference pose (J_P(X_hat) = J_P(X_d)).
+        pose = pose_d if moving else pose_d + rng.normal(size=3) * [1e-3, 1e-3, 1e-2]
+        q = robot.inverse_kinematics(pose)
+        q_dot = robot.jacobian(pose) @ (rate_d + rng.normal(size=3) * [0.05, 0.05, 2.0])
+        forces = [
+            _feedback(c, c.step(c.initial_state(pose), reference, q, q_dot))
+            for c in (synchronized, matched)
+        ]
+        np.testing.assert_allclose(
+            forces[1], forces[0], rtol=1e-12, atol=1e-12 * np.max(np.abs(forces[0]))
+        )
+        compared += 1
+    assert compared == 50
+    # ... and plain adaptive at the A-S gains is not matched (the property is not trivial).
+    plain = adaptive_controller(robot, estimator=off, K_r=gains["K_r"], K_e=gains["K_e"],
+                                Lambda=gains["Lambda"], K_C=gains["K_C"])  # fmt: skip
+    state = plain.initial_state(pose)
+    assert not np.allclose(_feedback(plain, plain.step(state, reference, q, q_dot)), forces[0])
+
+
+def test_matched_gains_at_the_papers_gains():
+    # Issue 16's numbers: K_r' = 18 * 2.03 + (18 * 0.04 + 50.4) * 1.03 = 89.1936,
+    # Lambda' = 0.72 / 89.1936.
+    matched = matched_adaptive_gains(K_r=18.0, K_e=50.4, Gamma=1.03, Lambda=0.04, K_C=1.0)
+    np.testing.assert_allclose(matched["K_r"], 89.1936, rtol=1e-15)
+    np.testing.assert_allclose(matched["Lambda"], 0.72 / 89.1936, rtol=1e-15)
+    np.testing.assert_array_equal(matched["K_e"], 50.4)
+    # Gamma = 0: the matched controller is plain adaptive at the same gains.
+    same = matched_adaptive_gains(K_r=18.0, K_e=50.4, Gamma=0.0, Lambda=0.04, K_C=1.0)
+    np.testing.assert_allclose(same["K_r"], 18.0, rtol=1e-15)
+    np.testing.assert_allclose(same["Lambda"], 0.04, rtol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("gains", "message"),
+    [
+        (
+            dict(K_r=[[18.0, 1.0], [0.0, 18.0]]),
+            r"K_r = \[\[18.0, 1.0\], \[0.0, 18.0\]\] is not allowed: a number or three numbers",
+        ),
+        (dict(Gamma=-0.1), r"Gamma = -0.1 is not allowed: each entry finite and >= 0"),
+        (dict(Lambda=0.0), r"Lambda = 0.0 is not allowed: each entry finite and > 0"),
+    ],
+)
+def test_matched_gains_refuse_full_matrices_and_bad_values(gains, message):
+    # The formula holds leg by leg for diagonal gains only; a matrix is refused by name.
+    values = dict(K_r=18.0, K_e=50.4, Gamma=1.03, Lambda=0.04, K_C=1.0) | gains
+    with pytest.raises(ValueError, match=message):
+        matched_adaptive_gains(**values)

@@ -1,0 +1,229 @@
+"""The printed A-S feedback split into what plain adaptive control could match and what it
+could not (issue 16), recomputed after a run from its logged signals.
+
+Expanded, the printed law's feedback ``-K_r r - K_e e*`` is the sum of
+
+- velocity: ``-[K_r (1 + Gamma) + (K_r Lambda + K_e) Gamma K_C] e_dot``,
+- position: ``-(K_r Lambda + K_e) e``,
+- coupling: ``-(K_r Lambda + K_e) Gamma K_C (J_P(X_d) - J_P(X_hat)) X_d_dot``,
+
+because ``eps = K_C (q_dot - J_P(X_hat) X_d_dot) = K_C (e_dot + (J_P(X_d) - J_P(X_hat)) X_d_dot)``.
+Plain adaptive control with the matched gains
+(:func:`~prr_experiments.control.controllers.matched_adaptive_gains`) has the first two and not
+the third; its model term ``Y(q, q_dot, u', u_dot') theta_hat`` also differs from A-S's
+``Y(q, q_dot, u, u_dot) theta_hat``, at the same ``theta_hat``. Both differences are computed
+here, sample by sample, with the controller's own model (geometry, gains) from what the run
+logged: the measured ``q``, ``q_dot``, the controller's pose estimate ``X_hat``, the
+``theta_hat`` it used (logged after the previous sample) and the reference. Nothing in the
+compiled closed loop is involved. Slider forces in N, shape (n, 3).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from prr_experiments._jit import jit
+from prr_experiments.control.controllers import Controller, feedback_gains, matched_adaptive_gains
+from prr_experiments.control.records import AccelerationEstimate, ControlLaw
+from prr_experiments.robot.dynamics import (
+    friction_regressor_into,
+    new_state_terms,
+    regressor_into,
+    state_terms_into,
+)
+from prr_experiments.robot.geometry import N_PARAMETERS
+from prr_experiments.robot.kinematics import STATUS_OK, inverse3_into, jacobian_into
+
+
+class FeedbackParts(NamedTuple):
+    """A run's A-S feedback and model terms, per sample and leg (N), each (n, 3).
+
+    ``velocity + position + coupling`` is the feedback ``-K_r r - K_e e*``; ``model`` is
+    ``Y(q, q_dot, u, u_dot) theta_hat`` with the run's ``u``; ``matched_model`` the same with
+    the matched plain adaptive ``u' = q_d_dot - Lambda' e``, ``u_dot' = q_d_ddot - Lambda' e_dot``.
+    Rows where the controller's model could not be evaluated are NaN.
+    """
+
+    velocity: np.ndarray
+    position: np.ndarray
+    coupling: np.ndarray
+    model: np.ndarray
+    matched_model: np.ndarray
+
+    @property
+    def feedback(self) -> np.ndarray:
+        """``-K_r r - K_e e*`` (N), (n, 3)."""
+        return self.velocity + self.position + self.coupling
+
+    @property
+    def model_difference(self) -> np.ndarray:
+        """``Y theta_hat`` with A-S's ``u`` minus with the matched adaptive ``u'`` (N), (n, 3)."""
+        return self.model - self.matched_model
+
+
+@jit
+def _parts_into(
+    geometry,
+    gains,
+    matched_lambda,
+    period,
+    coulomb_velocity,
+    references,
+    q,
+    q_dot,
+    pose_estimate,
+    theta_used,
+    out,
+):
+    """Fill ``out`` (5, n, 3): velocity, position, coupling, model, matched model, per sample.
+
+    Mirrors :func:`~prr_experiments.control.step.controller_step` with the printed law
+    (:func:`~prr_experiments.control.laws.printed_as_law`), from the logged measurements
+    instead of a live loop; the filtered-difference acceleration is replayed from ``q_dot``.
+    """
+    desired = new_state_terms()
+    measured = new_state_terms()
+    jac = np.empty((3, 3))
+    jac_inv = np.empty((3, 3))
+    count = theta_used.shape[1]
+    regressor = np.zeros((3, count))
+    gamma, lam, sync_gain = gains.Gamma, gains.Lambda, gains.K_C
+    position_gain = gains.K_r * lam + gains.K_e
+    velocity_gain = gains.K_r * (1.0 + gamma) + position_gain * gamma * sync_gain
+    alpha = math.exp(-gains.acceleration_filter_rate * period)
+    filtered = np.zeros(3)
+    for k in range(q.shape[0]):
+        pose_d = references[k, 0:3]
+        rate_d = references[k, 3:6]
+        accel_d = references[k, 6:9]
+        pose = pose_estimate[k]
+        status, _, _ = state_terms_into(geometry, pose_d, rate_d, desired)
+        ok = status == STATUS_OK
+        ok = ok and jacobian_into(geometry, pose, q[k], jac) != 0.0
+        ok = ok and inverse3_into(jac, jac_inv) != 0.0
+        if not ok:
+            out[:, k, :] = np.nan
+            continue
+        state_terms_into(geometry, pose, jac_inv @ q_dot[k], measured)
+        jac_d = desired.jacobian
+        q_d_dot = jac_d @ rate_d
+        q_d_ddot = jac_d @ accel_d + desired.jacobian_rate @ rate_d
+        tracking = q[k] - desired.q
+        tracking_rate = q_dot[k] - q_d_dot
+        out[0, k, :] = -velocity_gain * tracking_rate
+        out[1, k, :] = -position_gain * tracking
+        out[2, k, :] = -position_gain * gamma * sync_gain * ((jac_d - jac) @ rate_d)
+        # A-S's u and u_dot (printed law), with its acceleration estimate.
+        eps = sync_gain * (q_dot[k] - jac @ rate_d)
+        accel = q_d_ddot
+        if gains.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE:
+            for leg in range(3):
+                raw = 0.0 if k == 0 else (q_dot[k, leg] - q_dot[k - 1, leg]) / period
+                filtered[leg] = alpha * filtered[leg] + (1.0 - alpha) * raw
+            accel = filtered.copy()
+        ref_rate = q_d_dot - gamma * tracking_rate - lam * (tracking + gamma * eps)
+        sync_rate = sync_gain * (accel - measured.jacobian_rate @ rate_d - jac @ accel_d)
+        ref_accel = (
+            q_d_ddot - gamma * (accel - q_d_ddot) - lam * (tracking_rate + gamma * sync_rate)
+        )
+        for which in range(2):
+            if which == 1:
+                # The matched plain adaptive controller: Gamma = 0, Lambda'.
+                ref_rate = q_d_dot - matched_lambda * tracking
+                ref_accel = q_d_ddot - matched_lambda * tracking_rate
+            regressor_into(measured, ref_rate, ref_accel, regressor)
+            if count > N_PARAMETERS:
+                friction_regressor_into(ref_rate, coulomb_velocity, regressor)
+            out[3 + which, k, :] = regressor @ theta_used[k]
+
+
+def feedback_parts(controller: Controller, result, references: np.ndarray) -> FeedbackParts | None:
+    """The decomposition of a run of ``controller`` (None unless it runs the printed A-S law,
+    plain adaptive included; the Lyapunov variant's feedback has another form).
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller of the run (its own model: geometry and gains).
+    result : SimulationResult
+        The run: ``q_measured``, ``q_dot_measured``, ``pose_estimate``, ``theta_hat`` and
+        ``theta_nominal`` are read.
+    references : ndarray, shape (n_samples, 9)
+        ``X_d, X_d_dot, X_d_ddot`` at the run's samples (at least as many as it logged).
+    """
+    params = controller.params
+    if params.law != ControlLaw.AS_PRINTED:
+        return None
+    count = result.time.size
+    sync = params.sync
+    matched = matched_adaptive_gains(sync.K_r, sync.K_e, sync.Gamma, sync.Lambda, sync.K_C)
+    # The theta_hat a sample used is the one logged after the sample before (nominal first).
+    theta_used = np.vstack([result.theta_nominal[None, :], result.theta_hat[:-1]])
+    out = np.empty((5, count, 3))
+    _parts_into(
+        params.geometry,
+        sync,
+        matched["Lambda"],
+        float(params.period),
+        float(params.estimator.coulomb_velocity),
+        np.ascontiguousarray(references[:count], dtype=float),
+        np.ascontiguousarray(result.q_measured, dtype=float),
+        np.ascontiguousarray(result.q_dot_measured, dtype=float),
+        np.ascontiguousarray(result.pose_estimate, dtype=float),
+        np.ascontiguousarray(theta_used, dtype=float),
+        out,
+    )
+    return FeedbackParts(*out)
+
+
+def _norm_rms(values: np.ndarray) -> float:
+    """RMS over the samples of the per-sample norm over the legs (N)."""
+    norms = np.linalg.norm(values, axis=1)
+    norms = norms[np.isfinite(norms)]
+    return float(np.sqrt(np.mean(norms**2))) if norms.size else math.nan
+
+
+def decomposition_metrics(parts: FeedbackParts) -> dict[str, float]:
+    """RMS (over samples, of the norm over the legs; N) of each part of the decomposition.
+
+    Keys: ``feedback_velocity_rms_N``, ``feedback_position_rms_N``, ``feedback_coupling_rms_N``
+    and ``model_term_difference_rms_N`` (A-S's ``Y theta_hat`` minus the matched adaptive
+    one's, at the same ``theta_hat``).
+    """
+    return {
+        "feedback_velocity_rms_N": _norm_rms(parts.velocity),
+        "feedback_position_rms_N": _norm_rms(parts.position),
+        "feedback_coupling_rms_N": _norm_rms(parts.coupling),
+        "model_term_difference_rms_N": _norm_rms(parts.model_difference),
+    }
+
+
+def applied_gain_metrics(controller: Controller) -> dict[str, float]:
+    """The gains an adaptive controller runs with, for ``metrics.json`` (empty for PD).
+
+    ``applied_<gain>`` (``K_r``, ``K_e``, ``Gamma``, ``Lambda``, ``K_C``: what the compiled law
+    reads, so for ``adaptive_matched`` the derived ``K_r'`` and ``Lambda'``),
+    ``feedback_velocity_gain_Nspm`` and ``feedback_position_gain_Npm`` (the ``e_dot`` and ``e``
+    gains, :func:`~prr_experiments.control.controllers.feedback_gains`). Per leg
+    (``applied_K_r_1`` ...) when the legs differ, else one value.
+    """
+    params = controller.params
+    if params.law == ControlLaw.PD:
+        return {}
+    sync = params.sync
+    values = {f"applied_{name}": getattr(sync, name) for name in ("K_r", "K_e", "Gamma", "Lambda")}
+    values["applied_K_C"] = sync.K_C
+    gains = feedback_gains(params)
+    values["feedback_velocity_gain_Nspm"] = gains["velocity"]
+    values["feedback_position_gain_Npm"] = gains["position"]
+    metrics = {}
+    for key, value in values.items():
+        value = np.asarray(value, dtype=float)
+        if np.all(value == value[0]):
+            metrics[key] = float(value[0])
+        else:
+            metrics.update({f"{key}_{leg + 1}": float(v) for leg, v in enumerate(value)})
+    return metrics
