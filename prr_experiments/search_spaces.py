@@ -1,5 +1,5 @@
-"""The ranges ``prr-tune`` searches for each controller's gains, and whether a tuned gain ended
-at the edge of its range.
+"""The ranges ``prr-tune`` searches for each controller's gains, the sampled-data bound that
+keeps its trials off unstable gains, and whether a tuned gain ended at the edge of its range.
 
 Shared by ``prr-tune`` and the sweep report; it imports nothing but the standard library, so
 ``prr-report`` can flag tuned gains without importing Optuna.
@@ -8,7 +8,10 @@ Shared by ``prr-tune`` and the sweep report; it imports nothing but the standard
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Literal
+
+from prr_experiments.sampled_limit import TUNING_MARGIN, velocity_gain, zoh_ratios
 
 #: Log-uniform search ranges ``(low, high)`` of each controller's gains (SI units).
 SEARCH_SPACES: dict[str, dict[str, tuple[float, float]]] = {
@@ -21,6 +24,15 @@ SEARCH_SPACES: dict[str, dict[str, tuple[float, float]]] = {
     },
     "adaptive": {"K_r": (1.0, 1e6), "K_e": (1.0, 1e8), "Lambda": (1e-2, 1e4)},
     "pd": {"K_p": (1e3, 1e10), "K_d": (10.0, 1e6)},
+}
+
+#: The order ``prr-tune`` samples the gains in: each one's upper bound is capped by the
+#: sampled-data limit given those before it and the lower bounds of those after it, so Gamma,
+#: which multiplies the others in the velocity gain, comes last.
+SAMPLING_ORDER: dict[str, tuple[str, ...]] = {
+    "as": ("Lambda", "K_C", "K_r", "K_e", "Gamma"),
+    "adaptive": ("Lambda", "K_r", "K_e"),
+    "pd": ("K_p", "K_d"),
 }
 
 #: A tuned gain within this factor of a bound is "at the edge": a wider range might do better.
@@ -52,3 +64,62 @@ def edge_of_range(controller: str, gain: str, value: float) -> Literal["low", "h
     if value > high / EDGE_FACTOR:
         return "high"
     return None
+
+
+def velocity_ratio(controller: str, gains: dict[str, float], period: float, mass: float) -> float:
+    """The velocity ratio of :func:`prr_experiments.sampled_limit.zoh_ratios` (stable below 1)
+    of ``controller``'s ``gains`` (PD: ``K_d`` is the velocity gain, no model term)."""
+    if controller == "pd":
+        return zoh_ratios(gains["K_d"], gains["K_p"], 0.0, period, mass)[0]
+    gamma = gains.get("Gamma", 0.0)
+    damping = velocity_gain(gains["K_r"], gains["K_e"], gamma, gains["Lambda"], gains.get("K_C", 1))
+    return zoh_ratios(damping, 0.0, gains["Lambda"], period, mass)[0]
+
+
+def _capped_high(controller: str, name: str, sampled: dict, period: float, mass: float) -> float:
+    """The largest value of gain ``name`` (within its range) whose velocity ratio, with the
+    gains ``sampled`` so far and the lower bounds of the rest, is at most the tuning margin.
+
+    The velocity gain grows with every gain, so the ratio is monotone and bisection (in log
+    space) finds the bound; the earlier gains' caps keep it at or above the lower bound.
+    """
+    space = SEARCH_SPACES[controller]
+    low, high = space[name]
+    trial = {gain: bounds[0] for gain, bounds in space.items()} | sampled
+
+    def ratio(value: float) -> float:
+        return velocity_ratio(controller, trial | {name: value}, period, mass)
+
+    if ratio(high) <= TUNING_MARGIN or ratio(low) > TUNING_MARGIN:
+        return high if ratio(high) <= TUNING_MARGIN else low
+    below, above = math.log(low), math.log(high)
+    for _ in range(60):
+        middle = 0.5 * (below + above)
+        below, above = (
+            (middle, above) if ratio(math.exp(middle)) <= TUNING_MARGIN else (below, middle)
+        )
+    return math.exp(below)
+
+
+def suggest_gains(
+    controller: str,
+    suggest: Callable[[str, float, float], float],
+    period: float | None = None,
+    mass: float | None = None,
+) -> dict[str, float]:
+    """Sample one trial's gains, each by ``suggest(name, low, high)`` (Optuna's
+    ``trial.suggest_float(name, low, high, log=True)`` in ``prr-tune``).
+
+    With ``period`` (s) and ``mass`` (kg, the lightest joint-space mode), every gain's upper
+    bound is capped in :data:`SAMPLING_ORDER` so that the trial stays within
+    :data:`~prr_experiments.sampled_limit.TUNING_MARGIN` of the sampled-data limit
+    (``docs/controllers.md``): no trial is spent on gains that diverge under the zero-order
+    hold. Returns the gains in :data:`SEARCH_SPACES` order.
+    """
+    gains: dict[str, float] = {}
+    for name in SAMPLING_ORDER[controller]:
+        low, high = SEARCH_SPACES[controller][name]
+        if period is not None and mass is not None:
+            high = _capped_high(controller, name, gains, period, mass)
+        gains[name] = suggest(name, low, high)
+    return {name: gains[name] for name in SEARCH_SPACES[controller]}

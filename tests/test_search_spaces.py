@@ -1,8 +1,18 @@
 """Search ranges of the tuned gains and the edge-of-range flag the sweep report prints."""
 
+import math
+
+import numpy as np
 import pytest
 
-from prr_experiments.search_spaces import EDGE_FACTOR, SEARCH_SPACES, edge_of_range
+from prr_experiments.sampled_limit import TUNING_MARGIN, gamma_limit
+from prr_experiments.search_spaces import (
+    EDGE_FACTOR,
+    SEARCH_SPACES,
+    edge_of_range,
+    suggest_gains,
+    velocity_ratio,
+)
 
 
 def test_ranges_are_positive_and_ordered():
@@ -34,3 +44,49 @@ def test_edge_bounds_are_exclusive_at_the_factor():
 def test_a_gain_without_a_range_is_never_at_an_edge():
     assert edge_of_range("pd", "Gamma", 1e-12) is None
     assert edge_of_range("unknown", "K_p", 1e30) is None
+
+
+@pytest.mark.parametrize("controller", sorted(SEARCH_SPACES))
+@pytest.mark.parametrize("period", [1e-4, 4e-4, 2.5e-5])
+def test_bounded_gains_stay_within_the_sampled_data_limit(controller, period):
+    """Every gain drawn anywhere in its capped range, even at the caps themselves, keeps the
+    velocity ratio within the tuning margin: no trial is spent on gains that diverge."""
+    rng = np.random.default_rng(0)
+    mass = 22.5
+
+    def anywhere(name, low, high):
+        assert low <= high, name
+        return math.exp(rng.uniform(math.log(low), math.log(high)))
+
+    for suggest in (anywhere, lambda name, low, high: high):
+        for _ in range(200):
+            gains = suggest_gains(controller, suggest, period, mass)
+            assert list(gains) == list(SEARCH_SPACES[controller])
+            for name, value in gains.items():
+                low, high = SEARCH_SPACES[controller][name]
+                assert low <= value <= high * (1 + 1e-12), name
+            assert velocity_ratio(controller, gains, period, mass) <= TUNING_MARGIN * (1 + 1e-9)
+
+
+def test_the_bound_caps_gamma_as_k_e_grows():
+    # Issue 16: at 10 kHz on the 22.5 kg mode, Gamma's cap falls as 1 / K_e.
+    caps = {}
+    for k_e in (1e4, 1e6, 1e8):
+        fixed = {"Lambda": 0.04, "K_C": 1.0, "K_r": 18.0, "K_e": k_e}
+        seen = {}
+
+        def record(name, low, high, fixed=fixed, seen=seen):
+            seen[name] = high
+            return fixed.get(name, low)
+
+        suggest_gains("as", record, 1e-4, 22.5)
+        caps[k_e] = seen["Gamma"]
+    assert caps[1e4] == SEARCH_SPACES["as"]["Gamma"][1]  # far from the limit: the range's own
+    assert caps[1e6] == pytest.approx(gamma_limit(18.0, 1e6, 0.04, 1.0, 1e-4, 22.5, 0.9), rel=1e-9)
+    assert caps[1e8] == pytest.approx(caps[1e6] / 100, rel=0.01)
+
+
+def test_without_a_bound_the_ranges_are_the_search_spaces():
+    seen = {}
+    suggest_gains("as", lambda name, low, high: seen.setdefault(name, (low, high))[0])
+    assert seen == SEARCH_SPACES["as"]

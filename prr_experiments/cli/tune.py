@@ -8,7 +8,10 @@ The study lives in SQLite storage (``--storage``), so rerunning the same command
 with more trials. Each trial composes the same config as ``prr-run`` (``controller=<name>`` plus
 the given overrides and the sampled gains) and runs it through
 :func:`prr_experiments.experiment.run_experiment`. Trials whose peak motor torque exceeds the
-limit are infeasible (Optuna constraints), failed runs are penalized. With ``--report``, the
+limit are infeasible (Optuna constraints), failed runs are penalized. The gains are sampled
+within 90 % of the sampled-data stability limit of the conditions' control rate
+(:func:`prr_experiments.search_spaces.suggest_gains`), so no trial is spent on gains that
+diverge under the zero-order hold. With ``--report``, the
 best result is recorded in ``<report>/tuned.json`` and shown by ``prr-report``.
 """
 
@@ -21,24 +24,37 @@ from pathlib import Path
 
 import optuna
 
-from prr_experiments.experiment import load_config, run_experiment
+from prr_experiments.experiment import build_experiment, load_config, run_experiment
 from prr_experiments.io import write_json
-from prr_experiments.search_spaces import SEARCH_SPACES
+from prr_experiments.sampled_limit import lightest_joint_mass
+from prr_experiments.search_spaces import SEARCH_SPACES, suggest_gains
 
 PENALTY = 1e6
 
 
-def gain_overrides(controller: str, trial: optuna.Trial) -> list[str]:
-    return [
-        f"controller.{name}={trial.suggest_float(name, low, high, log=True)!r}"
-        for name, (low, high) in SEARCH_SPACES[controller].items()
-    ]
+def sampled_data_bound(controller: str, overrides: list[str]) -> tuple[float, float]:
+    """The control period (s) and the lightest joint-space mass along the reference (kg) of
+    the tuned conditions: what :func:`~prr_experiments.search_spaces.suggest_gains` caps the
+    gains with (the limit of ``docs/controllers.md``)."""
+    built = build_experiment(load_config([f"controller={controller}", *overrides]))
+    references = built.setup.reference_array
+    poses = references[:: max(1, len(references) // 200)]
+    return 1.0 / built.settings.control_rate, lightest_joint_mass(built.robot, poses)
+
+
+def gain_overrides(controller: str, trial: optuna.Trial, bound=(None, None)) -> list[str]:
+    gains = suggest_gains(
+        controller, lambda name, low, high: trial.suggest_float(name, low, high, log=True), *bound
+    )
+    return [f"controller.{name}={value!r}" for name, value in gains.items()]
 
 
 def make_objective(controller: str, overrides: list[str], objective: str, torque_limit: float):
+    bound = sampled_data_bound(controller, overrides)
+
     def evaluate(trial: optuna.Trial) -> float:
         config = load_config(
-            [f"controller={controller}", *overrides, *gain_overrides(controller, trial)]
+            [f"controller={controller}", *overrides, *gain_overrides(controller, trial, bound)]
         )
         outcome = run_experiment(config)
         metrics = outcome.metrics
