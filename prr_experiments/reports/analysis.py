@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pandas as pd
 
 #: Metrics compared between paired runs: (metric, label).
@@ -100,6 +101,38 @@ def plain_adaptive(frame: pd.DataFrame) -> pd.Series:
     return adaptive
 
 
+MATCHED = "adaptive_matched"
+#: The keys an ``adaptive_matched`` run shares with the A-S run it is matched to (its gains are
+#: derived from them).
+MATCHED_KEYS = tuple(
+    f"{CONTROLLER_PREFIX}{key}" for key in ("K_r", "K_e", "Gamma", "Lambda", "K_C")
+)
+VARIANT_COLUMN = f"{CONTROLLER_PREFIX}variant"
+
+
+def matched_partner(group: pd.DataFrame, run: pd.Series) -> pd.Series | None:
+    """The ``adaptive_matched`` run of ``group`` matched to the A-S ``run``: the same A-S gains
+    (:data:`MATCHED_KEYS`). None if there is none, or if ``run`` is not the printed law (the
+    matching is derived for it)."""
+    if str(run.get(VARIANT_COLUMN, "printed")) not in ("printed", "nan", "None"):
+        return None
+    candidates = group[group[CONTROLLER_COLUMN] == MATCHED]
+    for _, candidate in candidates.iterrows():
+        if all(str(candidate.get(key)) == str(run.get(key)) for key in MATCHED_KEYS):
+            return candidate
+    return None
+
+
+def _ratios(run: pd.Series, base: pd.Series | None, prefix: str) -> dict:
+    """``<prefix><label>`` = ``|run| / |base|`` for :data:`BENEFIT_METRICS` (NaN without a base
+    or when the base's error is 0)."""
+    out = {}
+    for metric, label in BENEFIT_METRICS:
+        reference = math.nan if base is None else abs(base[metric])
+        out[f"{prefix}{label}"] = abs(run[metric]) / reference if reference > 0 else math.nan
+    return out
+
+
 def _partner(baseline: pd.DataFrame, run: pd.Series, variables: list[str]) -> pd.Series:
     """The baseline run whose other controller settings (K_C, ...) match ``run``'s, if any."""
     shared = [
@@ -114,7 +147,9 @@ def _partner(baseline: pd.DataFrame, run: pd.Series, variables: list[str]) -> pd
 
 
 def pair_controllers(frame: pd.DataFrame, variables: list[str]) -> pd.DataFrame:
-    """A-S runs beside the plain-adaptive run that differs from them only in the controller.
+    """A-S runs beside the plain-adaptive run that differs from them only in the controller,
+    and beside the gain-matched plain-adaptive run (``controller=adaptive_matched`` with the
+    same A-S gains), if the sweep has one.
 
     Plain adaptive is ``controller=adaptive`` or A-S at ``Gamma = 0`` (:func:`plain_adaptive`);
     among several such partners the one with the A-S run's other controller settings is taken.
@@ -132,8 +167,9 @@ def pair_controllers(frame: pd.DataFrame, variables: list[str]) -> pd.DataFrame:
         One row per completed A-S run with a completed plain-adaptive partner: the condition
         (the non-controller swept variables) and the A-S run's own swept gains, keyed by config
         key; ``ratio <label>`` = ``|A-S| / |adaptive|`` for :data:`BENEFIT_METRICS` (NaN when
-        the adaptive error is 0); ``as run`` and ``adaptive run``, both run directories. Empty
-        when no run is paired.
+        the adaptive error is 0); ``matched ratio <label>`` = ``|A-S| / |matched adaptive|``
+        against its :func:`matched_partner` (NaN without one); ``as run``, ``adaptive run`` and
+        ``matched run`` (None without one), run directories. Empty when no run is paired.
     """
     done = completed(frame)
     condition = condition_variables(variables)
@@ -154,11 +190,89 @@ def pair_controllers(frame: pd.DataFrame, variables: list[str]) -> pd.DataFrame:
             for column in variables:
                 if column.startswith(CONTROLLER_PREFIX) and column != CONTROLLER_COLUMN:
                     row[config_key(column)] = run[column]
-            for metric, label in BENEFIT_METRICS:
-                reference = abs(base[metric])
-                row[f"ratio {label}"] = abs(run[metric]) / reference if reference > 0 else math.nan
+            matched = matched_partner(group, run)
+            row.update(_ratios(run, base, "ratio "))
+            row.update(_ratios(run, matched, "matched ratio "))
             row["as run"] = run["run_dir"]
             row["adaptive run"] = base["run_dir"]
+            row["matched run"] = None if matched is None else matched["run_dir"]
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+#: Resamples and seed of the bootstrap intervals (SPEC 14), fixed so a report is reproducible.
+BOOTSTRAP_RESAMPLES = 2000
+BOOTSTRAP_SEED = 0
+
+
+def _interval(statistic, samples: tuple[np.ndarray, ...]) -> tuple[float, float]:
+    """95 % percentile bootstrap interval of ``statistic`` over paired ``samples`` (NaN with
+    fewer than two pairs; the point itself when every resample gives it)."""
+    from scipy.stats import bootstrap
+
+    if len(samples[0]) < 2:
+        return math.nan, math.nan
+    with np.errstate(divide="ignore", invalid="ignore"):
+        result = bootstrap(
+            samples,
+            statistic,
+            paired=True,
+            vectorized=False,
+            n_resamples=BOOTSTRAP_RESAMPLES,
+            method="percentile",
+            random_state=BOOTSTRAP_SEED,
+        )
+    low, high = result.confidence_interval
+    return float(low), float(high)
+
+
+def surviving_fraction(adaptive: np.ndarray, matched: np.ndarray) -> float:
+    """How much of A-S's benefit over plain adaptive survives gain matching:
+    ``(1 - median(matched ratios)) / (1 - median(adaptive ratios))`` (1: all of it is the
+    synchronization; 0: all of it is the larger velocity gain; NaN with no benefit at all)."""
+    benefit = 1.0 - float(np.median(adaptive))
+    return (1.0 - float(np.median(matched))) / benefit if benefit != 0 else math.nan
+
+
+def matched_summary(pairs: pd.DataFrame, by: str | None = None) -> pd.DataFrame:
+    """A-S against plain adaptive and against matched adaptive, side by side, with intervals.
+
+    Parameters
+    ----------
+    pairs : pandas.DataFrame
+        :func:`pair_controllers`.
+    by : str or None
+        A key to break the summary down by (a column of ``pairs``), or None for all pairs.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per maximum-error axis (and value of ``by``), over the pairs that have both
+        partners: ``pairs``; ``vs adaptive`` and ``vs matched``, the median ratios
+        ``|A-S| / |partner|``; ``surviving``, :func:`surviving_fraction`; each with its 95 %
+        paired bootstrap interval (``... low``, ``... high``). Empty without matched pairs.
+    """
+    if pairs.empty or "matched ratio x max" not in pairs:
+        return pd.DataFrame()
+    both = pairs.dropna(subset=[f"matched ratio {axis} max" for axis in ("x", "y", "phi")])
+    if both.empty:
+        return pd.DataFrame()
+    groups = both.groupby(by) if by is not None else [(None, both)]
+    rows = []
+    for value, group in groups:
+        for axis in ("x", "y", "phi"):
+            adaptive = group[f"ratio {axis} max"].to_numpy(float)
+            matched = group[f"matched ratio {axis} max"].to_numpy(float)
+            row = {} if by is None else {by: value}
+            row |= {"axis": f"{axis} max", "pairs": len(group)}
+            statistics = {
+                "vs adaptive": ((adaptive,), np.median),
+                "vs matched": ((matched,), np.median),
+                "surviving": ((adaptive, matched), surviving_fraction),
+            }
+            for name, (samples, statistic) in statistics.items():
+                row[name] = float(statistic(*samples))
+                row[f"{name} low"], row[f"{name} high"] = _interval(statistic, samples)
             rows.append(row)
     return pd.DataFrame(rows)
 

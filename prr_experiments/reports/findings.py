@@ -85,6 +85,40 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
     return lines
 
 
+def _with_interval(summary_row: pd.Series, name: str, scale: float = 1.0, digits: int = 3) -> str:
+    """``value [low, high]`` of column ``name`` of a :func:`.analysis.matched_summary` row."""
+    values = [summary_row[key] * scale for key in (name, f"{name} low", f"{name} high")]
+    return f"{values[0]:.{digits}f} [{values[1]:.{digits}f}, {values[2]:.{digits}f}]"
+
+
+def matched_finding(summary: pd.DataFrame) -> list[str]:
+    """The main finding's paragraph on gain matching (issue 16), from the overall
+    :func:`.analysis.matched_summary`; empty without matched pairs.
+
+    Says, per axis, the median ratios of A-S to plain adaptive and to the matched plain adaptive
+    controller and the share of the benefit that survives matching, each with its 95 %
+    bootstrap interval.
+    """
+    if summary.empty:
+        return []
+    parts = []
+    for _, row in summary.iterrows():
+        parts.append(
+            f"{row['axis'].split()[0]}: against plain adaptive {_with_interval(row, 'vs adaptive')}, "
+            f"against matched adaptive {_with_interval(row, 'vs matched')}, surviving "
+            f"{_with_interval(row, 'surviving', 100, 1)} %"
+        )
+    return [
+        "Gain matching (plain adaptive with A-S's e_dot and e gains, `controller=adaptive_matched`"
+        f"; {int(summary['pairs'].iloc[0])} pairs with both partners): median ratio |A-S| / "
+        "|partner| of the maximum error with its 95 % bootstrap interval, and the share of A-S's "
+        "benefit over plain adaptive that is left against the matched controller (0 %: all of "
+        "it is the larger velocity gain; 100 %: all of it is the synchronization): "
+        + "; ".join(parts)
+        + "."
+    ]
+
+
 def benefit_sentences(pairs: pd.DataFrame, breakdown: list[str]) -> list[str]:
     """Plain statements (list items) of where A-S helps, where it does not, and by how much.
 

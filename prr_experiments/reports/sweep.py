@@ -32,6 +32,7 @@ from prr_experiments.reports.analysis import (
     condition_variables,
     config_key,
     controller_medians,
+    matched_summary,
     oracle_run_count,
     pair_controllers,
     ratio_summary,
@@ -42,6 +43,7 @@ from prr_experiments.reports.findings import (
     benefit_sentences,
     controller_sentences,
     main_finding,
+    matched_finding,
     tuned_section,
 )
 from prr_experiments.reports.load import (
@@ -55,6 +57,14 @@ from prr_experiments.reports.load import (
 )
 from prr_experiments.reports.render import Section, render_html, render_markdown
 
+#: The metrics of :func:`prr_experiments.control.decomposition.decomposition_metrics` (the
+#: report reads them from disk; it does not import the compiled core).
+DECOMPOSITION_METRICS = (
+    "feedback_velocity_rms_N",
+    "feedback_position_rms_N",
+    "feedback_coupling_rms_N",
+    "model_term_difference_rms_N",
+)
 EXIT_BROKEN_RUNS = 3
 EXIT_NO_REPORT = 2
 TUNED_FILE = "tuned.json"
@@ -160,8 +170,9 @@ def build_sections(
         for column in breakdown
         if config_key(column) in pairs and pairs[config_key(column)].astype(str).nunique() > 1
     ]
+    matched = matched_summary(pairs)
     sections = [
-        Section("Main finding", main_finding(pairs, breakdown, tuned)),
+        Section("Main finding", main_finding(pairs, breakdown, tuned) + matched_finding(matched)),
         _overview(sweep, sweep_dir, report_dir.name, variables),
     ]
     benefit = Section("Synchronization benefit (A-S vs plain adaptive)")
@@ -176,6 +187,8 @@ def build_sections(
         benefit.blocks.append(ratio_summary(pairs, None))
         benefit.blocks += [ratio_summary(pairs, config_key(column)) for column in breakdown]
     sections.append(benefit)
+    if not matched.empty:
+        sections.append(_ablation_section(frame, pairs, matched, breakdown))
     if variables:
         plots = Section("Against each swept variable")
         for variable in breakdown or condition_variables(variables):
@@ -204,6 +217,36 @@ def build_sections(
     if sweep.broken:
         sections.append(_broken_section(sweep.broken))
     return sections
+
+
+def _ablation_section(
+    frame: pd.DataFrame, pairs: pd.DataFrame, matched: pd.DataFrame, breakdown: list[str]
+) -> Section:
+    """A-S vs plain adaptive and vs gain-matched plain adaptive side by side (issue 16)."""
+    section = Section("Gain-matched ablation (A-S vs adaptive vs matched adaptive)")
+    section.blocks.append(
+        "Expanded, the printed A-S law is plain adaptive control with a larger velocity gain "
+        "`K_r (1 + Gamma) + (K_r Lambda + K_e) Gamma K_C`, plus a coupling term "
+        "`-(K_r Lambda + K_e) Gamma K_C (J_P(X_d) - J_P(X_hat)) X_d_dot` and another `u` "
+        "inside `Y theta_hat`. `controller=adaptive_matched` is plain adaptive control with "
+        "A-S's `e_dot` and `e` gains (`K_r' = K_r (1 + Gamma) + (K_r Lambda + K_e) Gamma K_C`, "
+        "`Lambda' = K_r Lambda / K_r'`): what A-S gains against it is what the synchronization "
+        "itself contributes. Medians of the paired ratios with 95 % paired bootstrap intervals; "
+        "`surviving` = (1 - median vs matched) / (1 - median vs adaptive)."
+    )
+    section.blocks.append(matched)
+    section.blocks += [matched_summary(pairs, config_key(column)) for column in breakdown]
+    parts = [key for key in DECOMPOSITION_METRICS if key in frame]
+    done = completed(frame)
+    if parts and CONTROLLER_COLUMN in done:
+        section.blocks.append(
+            "The feedback of each controller decomposed (RMS over the run of the norm over "
+            "the legs, N; medians over the completed runs): velocity and position parts, the "
+            "coupling term, and A-S's `Y theta_hat` minus the matched controller's at the same "
+            "`theta_hat`."
+        )
+        section.blocks.append(done.groupby(CONTROLLER_COLUMN)[parts].median().reset_index())
+    return section
 
 
 def _job_directories(count: int) -> str:

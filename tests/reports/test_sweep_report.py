@@ -80,7 +80,9 @@ def test_pairing_and_benefit_ratios(sweep):
 
 def test_count_jobs_includes_sweeper_params():
     config = load_config(["experiment=sync_benefit"], return_hydra_config=True)
-    assert count_jobs(config) == 216
+    assert count_jobs(config) == 288  # 4 controllers (adaptive_matched included) x 72 conditions
+    config = load_config(["experiment=gain_sweep"], return_hydra_config=True)
+    assert count_jobs(config) == 72  # A-S and its matched partner at each Gamma, K_C, payload
 
 
 def test_two_sweeps_started_together_do_not_collide(tmp_path):
@@ -208,3 +210,41 @@ def test_resume_reruns_a_job_whose_metrics_are_truncated(tmp_path):
     assert resumed.returncode == 0, resumed.stderr
     assert resumed.stdout.count("finished before (completed), skipped") == 1
     assert json.loads(truncated.read_text())["status"] == "completed"
+
+
+def test_as_is_paired_with_plain_and_matched_adaptive(tmp_path):
+    """Issue 16: one sweep pairs each A-S run with plain adaptive and with matched adaptive at
+    the same A-S gains (overridden the same way in each), and the report shows both."""
+    process = run_cli(
+        [
+            "--multirun",
+            "controller=as,adaptive,adaptive_matched",
+            "controller.K_e=50.4,2000",
+            f"hydra.sweep.dir={tmp_path}/sweep",
+            f"report.out_root={tmp_path}/r",
+            "report.name=m",
+        ],
+        cwd=tmp_path,
+    )
+    assert process.returncode == 0, process.stderr
+    frame = collect(tmp_path / "sweep").runs
+    pairs = pair_controllers(frame, swept_variables(frame))
+    assert len(pairs) == 2
+    for _, pair in pairs.iterrows():
+        runs = {
+            key: json.loads((Path(pair[f"{key} run"]) / "metrics.json").read_text())
+            for key in ("as", "adaptive", "matched")
+        }
+        assert [runs[k]["controller"] for k in runs] == ["as", "adaptive", "adaptive_matched"]
+        # The same A-S gains, overridden the same way in each run of the triple.
+        assert {run["applied_K_e"] for run in runs.values()} == {pair["controller.K_e"]}
+        assert runs["matched"]["feedback_velocity_gain_Nspm"] == pytest.approx(
+            runs["as"]["feedback_velocity_gain_Nspm"], rel=1e-14
+        )
+        assert runs["adaptive"]["applied_K_r"] == 18.0 < runs["matched"]["applied_K_r"]
+        expected = abs(runs["as"]["x_err_max_mm"]) / abs(runs["matched"]["x_err_max_mm"])
+        assert pair["matched ratio x max"] == pytest.approx(expected, rel=1e-12)
+    text = (tmp_path / "r" / "m" / "report.md").read_text()
+    assert "## Gain-matched ablation (A-S vs adaptive vs matched adaptive)" in text
+    assert "Gain matching (plain adaptive with A-S's e_dot and e gains" in text
+    assert "| controller.K_e | axis | pairs | vs adaptive |" in text
