@@ -1,5 +1,6 @@
 """The numbers of a sweep report, from the frame of runs (:func:`.load.collect`): which config
-keys were swept, the A-S / plain-adaptive pairs and their ratios, medians by controller.
+keys were swept, the A-S / plain-adaptive pairs (and gain-matched plain-adaptive partners) and
+their ratios with bootstrap intervals, medians by controller.
 
 Pure pandas: no files, no figures, no sentences.
 """

@@ -5,7 +5,8 @@ Reads every job directory of a sweep (``.hydra/config.yaml``, ``.hydra/overrides
 row per job directory), ``report.md`` and a self-contained ``report.html`` (figures inlined),
 and the figures. Runs that differ only in the controller are paired; the synchronization
 benefit is the ratio ``|A-S error| / |plain adaptive error|`` per axis (below 1: A-S is
-better). Failed and unfinished runs are listed with their reasons, never dropped; so are job
+better), and, with ``controller=adaptive_matched`` runs in the sweep, the same against plain
+adaptive at A-S's ``e_dot`` and ``e`` gains (the gain-matched ablation). Failed and unfinished runs are listed with their reasons, never dropped; so are job
 directories whose files cannot be read (broken runs), and the rest of the sweep is reported.
 
 Exit status: 0, the report is written; 3, the report is written but some job directories are

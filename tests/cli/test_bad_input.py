@@ -7,7 +7,11 @@ import pytest
 
 CASES = [
     # (overrides, exit code, fragments the message must contain)
-    (["controller=foo"], 2, ["controller=foo is not an option", "allowed: adaptive, as, pd"]),
+    (
+        ["controller=foo"],
+        2,
+        ["controller=foo is not an option", "allowed: adaptive, adaptive_matched, as, pd"],
+    ),
     (["trajectory=spiral"], 2, ["trajectory=spiral is not an option", "paper_eq25_literal"]),
     (["robot.platform_mass=-1"], 2, ["robot.platform_mass = -1.0", "(0, 1000] (kg)"]),
     (["robot.link_mass=0"], 2, ["robot.link_mass = 0.0", "(0, 1000] (kg)"]),
@@ -110,7 +114,10 @@ CASES = [
     (
         ["controller=pd", "controller.Gamma=1"],
         2,
-        ["controller.Gamma is not a key of controller 'pd'", "it is one of 'as'"],
+        [
+            "controller.Gamma is not a key of controller 'pd'",
+            "it is one of 'adaptive_matched', 'as'",
+        ],
     ),
     (["+payload.color=red"], 2, ["payload.color is not a key of payload 'none'"]),
 ]

@@ -53,7 +53,7 @@ def test_python_api_runs_the_same_experiment(cli):
 
 def test_help_lists_groups_and_cfg_job_prints_the_config(cli):
     help_text = cli("--help").stdout
-    assert "controller: adaptive, as, pd" in help_text
+    assert "controller: adaptive, adaptive_matched, as, pd" in help_text
     assert "estimator: composite, gradient, none, oracle" in help_text
     job = cli("--cfg", "job", "controller=pd")
     assert job.returncode == 0 and "name: pd" in job.stdout and "K_p: 200000.0" in job.stdout
@@ -69,7 +69,12 @@ def test_shell_completion_completes_groups_and_keys(cli):
     groups = subprocess.run(
         [str(BIN / "prr-run"), "-sc", "query=bash"], env=env, capture_output=True, text=True
     )
-    assert groups.stdout.split() == ["controller=adaptive", "controller=as", "controller=pd"]
+    assert groups.stdout.split() == [
+        "controller=adaptive",
+        "controller=adaptive_matched",
+        "controller=as",
+        "controller=pd",
+    ]
     env["COMP_LINE"] = "prr-run controller=pd controller.K"
     keys = subprocess.run(
         [str(BIN / "prr-run"), "-sc", "query=bash"], env=env, capture_output=True, text=True
@@ -88,7 +93,7 @@ def test_user_config_dir_adds_options(cli, tmp_path):
     assert refused.returncode == 2
     assert "controller.K_p is not a key of ControllerConfig" in refused.stderr
     assert "config file controller/no_schema.yaml" in refused.stderr
-    assert "/schema/controller/<as|adaptive|pd>@_here_" in refused.stderr
+    assert "/schema/controller/<as|adaptive|adaptive_matched|pd>@_here_" in refused.stderr
     process = cli(
         "--config-dir", str(tmp_path / "my_conf"), "controller=soft_pd", "output.figures=false"
     )
