@@ -15,14 +15,16 @@ from prr_experiments.sampled_limit import TUNING_MARGIN, velocity_gain, zoh_rati
 
 #: Log-uniform search ranges ``(low, high)`` of each controller's gains (SI units).
 SEARCH_SPACES: dict[str, dict[str, tuple[float, float]]] = {
+    # K_e up to 1e10 and Gamma down to 1e-5: tuned on robustness_train with 1e8 and 1e-3, A-S
+    # ended at both edges (K_e 8.6e7, Gamma 1.2e-3), plain adaptive's K_e at 8.0e7.
     "as": {
         "K_r": (1.0, 1e6),
-        "K_e": (1.0, 1e8),
-        "Gamma": (1e-3, 10.0),
+        "K_e": (1.0, 1e10),
+        "Gamma": (1e-5, 10.0),
         "Lambda": (1e-2, 1e4),
         "K_C": (0.1, 10.0),
     },
-    "adaptive": {"K_r": (1.0, 1e6), "K_e": (1.0, 1e8), "Lambda": (1e-2, 1e4)},
+    "adaptive": {"K_r": (1.0, 1e6), "K_e": (1.0, 1e10), "Lambda": (1e-2, 1e4)},
     "pd": {"K_p": (1e3, 1e10), "K_d": (10.0, 1e6)},
 }
 
@@ -98,7 +100,8 @@ def _capped_high(controller: str, name: str, sampled: dict, period: float, mass:
         below, above = (
             (middle, above) if ratio(math.exp(middle)) <= TUNING_MARGIN else (below, middle)
         )
-    return math.exp(below)
+    # exp(log(low)) can round below low.
+    return min(high, max(low, math.exp(below)))
 
 
 def suggest_gains(

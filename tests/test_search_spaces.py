@@ -24,10 +24,10 @@ def test_ranges_are_positive_and_ordered():
 
 @pytest.mark.parametrize(
     ("fraction_of_span", "expected"),
-    [(0.0, "low"), (0.02, "low"), (0.5, None), (0.98, "high"), (1.0, "high")],
+    [(0.0, "low"), (0.01, "low"), (0.5, None), (0.99, "high"), (1.0, "high")],
 )
 def test_edge_is_within_the_factor_of_a_bound(fraction_of_span, expected):
-    # Gamma spans 1e-3 to 10 (4 decades); 1.25 is about 0.024 decade, 0.6 % of that span.
+    # Gamma spans 1e-5 to 10 (6 decades); 1.25 is about 0.097 decade, 1.6 % of that span.
     low, high = SEARCH_SPACES["as"]["Gamma"]
     value = low * (high / low) ** fraction_of_span
     assert edge_of_range("as", "Gamma", value) == expected

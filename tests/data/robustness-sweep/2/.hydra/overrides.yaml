@@ -1,0 +1,5 @@
+- condition=train_nominal
+- experiment=robustness_train
+- arm=matched_paper
+- sim.replicates=3
+- report.enabled=False

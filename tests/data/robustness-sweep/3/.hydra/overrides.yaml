@@ -1,0 +1,5 @@
+- condition=train_nominal
+- experiment=robustness_train
+- arm=pd_default
+- sim.replicates=3
+- report.enabled=False

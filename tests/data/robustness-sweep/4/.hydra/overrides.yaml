@@ -1,0 +1,5 @@
+- condition=train_step_leg1
+- experiment=robustness_train
+- arm=as_paper
+- sim.replicates=3
+- report.enabled=False
