@@ -1,17 +1,24 @@
-"""``prr-bench [--json PATH] [--sweep-runs N] [--no-sweep]``.
+"""``prr-bench [--json PATH] [--sweep-runs N] [--no-sweep] [--no-first-run] [--study
+[--study-dir DIR]]``.
 
 Times, in one process, the compiled core and the plain-numpy reference of
-:mod:`prr_experiments.bench.numpy_twin` on the same work, and prints the ratios:
+:mod:`prr_experiments.bench.numpy_twin` on the same work, prints the ratios and checks each
+figure against issue 14's targets (:data:`TARGETS`):
 
-* one plant derivative ``d/dt (X, X_dot)``;
+* one plant right-hand side ``d/dt (X, X_dot, z)`` (what the loop integrates);
 * one controller step (A-S, composite estimator: FK, regressor, estimator update);
-* one paper run (30 ms simulated, 10 kHz control, 10 RK4 substeps), steady state, also with
-  every real-world effect on;
+* one whole control period of the compiled loop (controller, FK, plant integration, checks,
+  log), effects off and with every real-world effect on, and MuJoCo's ``mj_step`` alone on
+  the project's MJCF of the same robot;
+* one paper run (30 ms simulated, 10 kHz control, RK4 steps of at most ``sim.max_step``),
+  steady state, including the per-run Python setup;
 * the first paper run of a new process, with compilation (empty numba cache) and with the
   on-disk cache (measured in child processes, since this one has compiled already);
+* Hydra's composition of one job's config, and the per-job overhead of a serial sweep beyond
+  it (:mod:`prr_experiments.bench.sweeps`);
 * a sweep of ``--sweep-runs`` paper variants through ``prr-run --multirun`` with the joblib
-  launcher on 2 cores, wall time including Hydra (its reference: that many plain-numpy runs,
-  extrapolated from the measured one).
+  launcher on 2 cores, wall time including Hydra;
+* with ``--study``: the held-out robustness grid through joblib, its wall time and efficiency.
 """
 
 from __future__ import annotations
@@ -33,7 +40,7 @@ from prr_experiments import trajectories as tr
 from prr_experiments._jit import jit
 from prr_experiments.bench.numpy_twin import NumpyController, NumpyModel, numpy_closed_loop
 from prr_experiments.bench.sweeps import (
-    STAND_IN_STUDY,
+    STUDY,
     bench_compose,
     bench_job_overhead,
     bench_study,
@@ -53,9 +60,6 @@ from prr_experiments.sim.loop import run_closed_loop
 from prr_experiments.sim.plant import STATE_SIZE, new_plant_work, rates_at_into
 from prr_experiments.sim.records import PayloadSchedule, References, new_run_log
 from prr_experiments.sim.setup import plant_model, prepare_run, reference_samples, sample_times
-
-#: The grid ``--study`` times (the stand-in until the held-out robustness grid exists).
-STUDY_GRID = STAND_IN_STUDY
 
 #: Issue 14's targets (us, ms, s; the ratio one is against MuJoCo's mj_step, same process).
 TARGETS = {
@@ -446,6 +450,11 @@ def main(argv: list[str] | None = None) -> None:
         action="store_true",
         help="also time the study grid (the held-out robustness grid) through joblib",
     )
+    parser.add_argument(
+        "--study-dir",
+        type=Path,
+        help="with --study: keep the study's sweep here (default: a temporary directory)",
+    )
     args = parser.parse_args(argv)
     robot, trajectory, references, controller_factory = _paper_setup()
     numbers = {
@@ -469,7 +478,7 @@ def main(argv: list[str] | None = None) -> None:
         numbers.update(bench_job_overhead(numbers["hydra_compose_ms"]))
         numbers.update(bench_sweep(args.sweep_runs, numbers["paper_run_numpy_ms"]))
     if args.study:
-        numbers.update(bench_study(numbers["control_period_effects_us"], STUDY_GRID))
+        numbers.update(bench_study(numbers["control_period_effects_us"], STUDY, args.study_dir))
     print(report(numbers))
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(numbers, indent=2) + "\n")

@@ -23,18 +23,9 @@ import tempfile
 import time
 from pathlib import Path
 
-#: The stand-in study grid until the held-out robustness grid exists: 90 jobs x 20 replicates,
-#: every random effect on (sensor noise, noise disturbance, torque noise), paper move at 0.2x.
-STAND_IN_STUDY = [
-    "controller=as,adaptive,pd",
-    "payload.mass=0,0.5,1,1.5,2",
-    "disturbance=white_noise",
-    "disturbance.magnitude=5,10,20,40,80,160",
-    "trajectory.speed=0.2",
-    "sim.replicates=20",
-    "sim.sensor.position_noise=1e-6",
-    "actuator.torque_noise=0.01",
-]
+#: The study grid: the held-out robustness grid (conf/experiment/robustness.yaml: 24
+#: conditions x 8 arms x 20 replicates).
+STUDY = ["experiment=robustness"]
 
 
 def _prr_run() -> str:
@@ -108,13 +99,19 @@ def _timed(function) -> float:
     return time.perf_counter() - start
 
 
-def bench_study(control_period_effects_us: float, overrides: list[str] | None = None) -> dict:
-    """Wall time and efficiency of a study grid through joblib on every core."""
+def bench_study(
+    control_period_effects_us: float,
+    overrides: list[str] | None = None,
+    keep: Path | None = None,
+) -> dict:
+    """Wall time and efficiency of a study grid through joblib on every core; ``keep``: the
+    sweep directory to leave the study in (else a temporary one)."""
     cores = os.cpu_count() or 1
-    overrides = STAND_IN_STUDY if overrides is None else overrides
+    overrides = STUDY if overrides is None else overrides
     launcher = ["hydra/launcher=joblib", f"hydra.launcher.n_jobs={cores}"]
     with tempfile.TemporaryDirectory() as root:
-        folder = Path(root, "study")
+        folder = Path(keep).resolve() if keep is not None else Path(root, "study")
+        folder.parent.mkdir(parents=True, exist_ok=True)
         wall = _multirun(overrides, folder, launcher)
         runs, completed, simulations, periods = _simulated_periods(folder)
     ideal = cores / (control_period_effects_us * 1e-6)
