@@ -24,4 +24,4 @@ hydra:
   sweeper:
     params:
       condition: paper_move,circle_nominal,multisine_nominal,circle_step_leg2,circle_step_all,circle_step_leg2_large,circle_impulse_leg3,circle_impulse_all,multisine_periodic_leg1,multisine_periodic_all,multisine_noise_leg2,circle_coulomb_equal,circle_stribeck_unequal,circle_lugre_unequal,circle_platform_mass,circle_slider_mass,circle_viscous_error,circle_calibration,circle_lag,circle_delay,circle_torque_constant,circle_sensing,multisine_payload_half,circle_payload_2kg
-      arm: as_paper,adaptive_paper,pd_default
+      arm: as_paper,adaptive_paper,matched_paper,pd_default,as_tuned,adaptive_tuned,matched_tuned,pd_tuned
