@@ -19,8 +19,8 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto
 
 lint: $(STAMP)
-	$(BIN)/ruff check prr_experiments tests scripts
-	$(BIN)/ruff format --check prr_experiments tests scripts
+	$(BIN)/ruff check prr_experiments hydra_plugins tests scripts
+	$(BIN)/ruff format --check prr_experiments hydra_plugins tests scripts
 
 bench: $(STAMP)
 	$(BIN)/prr-bench

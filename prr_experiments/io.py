@@ -13,6 +13,11 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+#: Written last by a run: its presence marks a finished run.
+METRICS_FILE = "metrics.json"
+#: Written by the SLURM launcher for a job that ended without ``metrics.json``.
+JOB_FAILURE_FILE = "job_failure.json"
+
 
 def write_atomic(path: Path, write: Callable[[Path], None]) -> Path:
     """Call ``write(temporary_path)``, then rename the result to ``path``."""

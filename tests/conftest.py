@@ -29,7 +29,6 @@ def compiled_core():
     """Compile the numeric core once per test process before any test runs, so that the
     ``prr-run`` subprocesses of the CLI tests load it from numba's cache instead of each
     compiling it (tens of seconds) at the same time."""
-    from prr_experiments.experiment import load_config, run_experiment
+    from prr_experiments.warm import warm_core
 
-    run_experiment(load_config(["sim.duration=0.001"]))
-    run_experiment(load_config(["sim.duration=0.001", "sim.integrator=scipy"]))
+    warm_core()

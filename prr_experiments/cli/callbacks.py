@@ -47,6 +47,14 @@ def sweep_progress(sweep_dir: Path) -> tuple[int, int]:
     return finished, failed
 
 
+def recorded_total(sweep_dir: Path) -> int | None:
+    """The number of runs :meth:`SweepCallback.on_multirun_start` recorded, None if unknown."""
+    try:
+        return int(json.loads((sweep_dir / PROGRESS_FILE).read_text())["total"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
 class SweepCallback(Callback):
     """Prints ``done / total`` after each job and writes the report at the end of a sweep."""
 
@@ -61,10 +69,7 @@ class SweepCallback(Callback):
         if config.hydra.mode != RunMode.MULTIRUN:
             return
         sweep_dir = Path(config.hydra.runtime.output_dir).parent
-        try:
-            total = json.loads((sweep_dir / PROGRESS_FILE).read_text())["total"]
-        except (OSError, ValueError, KeyError):
-            total = "?"
+        total = recorded_total(sweep_dir) or "?"
         finished, failed = sweep_progress(sweep_dir)
         print(f"prr-run: progress {finished}/{total} runs done, {failed} failed", flush=True)
 

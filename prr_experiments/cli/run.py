@@ -19,6 +19,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
+from prr_experiments.cli.resume import finished_metrics, objective_value
 from prr_experiments.cli.overrides import COMPOSITION_ERRORS, check_overrides, explain
 from prr_experiments.config.build import ConfigError
 from prr_experiments.config.schema import register_configs
@@ -27,7 +28,26 @@ from prr_experiments.io import write_figure, write_json, write_parquet
 from prr_experiments.metrics import objective_names
 from prr_experiments.paper import TABLE_2, TABLE_2_SOURCE
 
+
+
+def register_slurm_launcher() -> None:
+    """Register ``hydra/launcher=slurm`` (:mod:`hydra_plugins.prr_slurm_launcher`) with Hydra.
+
+    Hydra finds plugins by walking the ``hydra_plugins`` package's directories, which an
+    editable install (an import hook) does not list; registering by hand works for both. A
+    no-op without the optional extra ``slurm`` (hydra-submitit-launcher).
+    """
+    try:
+        from hydra_plugins.prr_slurm_launcher.prr_slurm_launcher import PrrSlurmLauncher
+    except ImportError:
+        return
+    from hydra.core.plugins import Plugins
+
+    Plugins.instance().register(PrrSlurmLauncher)
+
+
 register_configs()
+register_slurm_launcher()
 
 SUMMARY_ROWS = (
     ("max x error (mm)", "x_err_max_mm"),
@@ -90,26 +110,13 @@ def _remove_failed_run_dir(run_dir: Path) -> None:
         shutil.rmtree(run_dir, ignore_errors=True)
 
 
-def _finished_metrics(path: Path) -> dict | None:
-    """The metrics of a job that finished before, None if it has to run (no file, or a file
-    that a killed job left unreadable)."""
-    try:
-        metrics = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
-        return None
-    return metrics if isinstance(metrics, dict) and "status" in metrics else None
-
-
 def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
     """One job: run, write outputs, print the summary; return the sweep objective."""
     finished = run_dir / "metrics.json"
-    metrics = _finished_metrics(finished) if multirun and cfg.resume else None
+    metrics = finished_metrics(finished) if multirun and cfg.resume else None
     if metrics is not None:
         print(f"prr-run: job {run_dir.name}: finished before ({metrics.get('status')}), skipped")
-        value = metrics.get(cfg.objective)
-        return (
-            float(value) if metrics.get("status") == "completed" and value is not None else math.inf
-        )
+        return objective_value(metrics, cfg.objective)
     try:
         if cfg.objective not in objective_names():
             raise ConfigError(
