@@ -6,25 +6,33 @@ is readable when its ``.hydra/config.yaml`` is a YAML mapping, its ``.hydra/over
 (if present) a YAML list of strings, and its ``metrics.json`` (if present) a JSON object with a
 ``status`` and, for a completed run, the metrics the report compares. A job without
 ``metrics.json`` is ``unfinished``; so is one that has not even its config yet (Hydra creates
-``.hydra/`` and then writes the config: a sweep killed or still running at that instant). Any
-other problem makes the job broken. Broken jobs never stop the report: they are listed in it.
+``.hydra/`` and then writes the config: a sweep killed or still running at that instant),
+unless the launcher recorded in ``job_failure.json`` that it ended without one (status
+``job_failed``: a SLURM job that was cancelled, timed out, ...). Any other problem makes the
+job broken. Broken jobs never stop the report: they are listed in it.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 import yaml
 
+from prr_experiments.io import JOB_FAILURE_FILE, METRICS_FILE
 from prr_experiments.reports.analysis import BENEFIT_METRICS, HEADLINE, MAGNITUDES
 
 CONFIG = Path(".hydra") / "config.yaml"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
-METRICS = Path("metrics.json")
+HYDRA = Path(".hydra") / "hydra.yaml"
+METRICS = Path(METRICS_FILE)
+#: The launcher's record of a job that ended without metrics.json (a failed SLURM job).
+JOB_FAILURE = Path(JOB_FAILURE_FILE)
+MULTIRUN = Path("multirun.yaml")
 #: The metrics a completed run must carry: the report compares, ranks and tabulates them.
 REQUIRED_METRICS = tuple(
     dict.fromkeys(
@@ -85,7 +93,8 @@ class SweepRuns:
         the fields of ``metrics.json`` (``status``, ``reason``, metrics). Always has
         :data:`BASE_COLUMNS`. The analysis of the sweep reads these runs only.
     not_started : tuple of pathlib.Path
-        Job directories with neither a config nor ``metrics.json`` yet (unfinished).
+        Job directories with neither a config nor ``metrics.json`` yet (unfinished, or
+        ``job_failed`` with the launcher's reason when they hold ``job_failure.json``).
     broken : tuple of BrokenRun
         The job directories that cannot be read, in job order.
     """
@@ -93,12 +102,16 @@ class SweepRuns:
     runs: pd.DataFrame
     not_started: tuple[Path, ...]
     broken: tuple[BrokenRun, ...]
+    provenance: SweepProvenance | None = None
 
     def summary(self) -> pd.DataFrame:
         """Every job directory, in job order: :attr:`runs`, then a row for each job not started
         (status ``unfinished``) and each broken job (status ``broken``, the problem as
         ``reason``), with the columns of :data:`BASE_COLUMNS`."""
-        rows = [(path, "unfinished", NOT_STARTED_REASON) for path in self.not_started]
+        rows = [
+            (path, *(launcher_failure(path) or ("unfinished", NOT_STARTED_REASON)))
+            for path in self.not_started
+        ]
         rows += [(run.run_dir, BROKEN, run.problem) for run in self.broken]
         if not rows:
             return self.runs
@@ -226,9 +239,24 @@ def read_job(run_dir: Path) -> dict:
     if (run_dir / METRICS).exists():
         row.update(_read_metrics(run_dir))
     else:
-        row["status"] = "unfinished"
-        row["reason"] = UNFINISHED_REASON
+        row["status"], row["reason"] = launcher_failure(run_dir) or (
+            "unfinished",
+            UNFINISHED_REASON,
+        )
     return row
+
+
+def launcher_failure(run_dir: Path) -> tuple[str, str] | None:
+    """``(status, reason)`` from the job's ``job_failure.json``; None without a readable one
+    (the job is then simply unfinished)."""
+    try:
+        record = json.loads((run_dir / JOB_FAILURE).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(record, dict):
+        return None
+    status, reason = record.get("status"), record.get("reason")
+    return (status, reason) if isinstance(status, str) and isinstance(reason, str) else None
 
 
 def job_dirs(sweep_dir: Path) -> list[Path]:
@@ -249,7 +277,8 @@ def job_dirs(sweep_dir: Path) -> list[Path]:
     jobs = [
         child
         for child in children
-        if child.is_dir() and ((child / ".hydra").exists() or (child / METRICS).exists())
+        if child.is_dir()
+        and any((child / name).exists() for name in (Path(".hydra"), METRICS, JOB_FAILURE))
     ]
     if not jobs:
         raise SweepDirError(
@@ -298,7 +327,59 @@ def collect(sweep_dir: Path) -> SweepRuns:
         runs,
         tuple(sorted(not_started, key=lambda path: _job_order(path.name))),
         tuple(sorted(broken, key=lambda run: _job_order(run.run_dir.name))),
+        read_provenance(sweep_dir),
     )
+
+
+@dataclass(frozen=True)
+class SweepProvenance:
+    """How a sweep was made, from its own ``.hydra`` files.
+
+    Parameters
+    ----------
+    command : str
+        The command line that ran it (``prr-run --multirun <overrides>``, shell-quoted).
+    launcher : str
+        The launcher chosen (``hydra/launcher``: ``basic``, ``joblib``, ``slurm``, ...).
+    """
+
+    command: str
+    launcher: str
+
+
+def read_provenance(sweep_dir: Path) -> SweepProvenance | None:
+    """The command line and launcher of a sweep, None if its files do not say.
+
+    Read from ``<sweep_dir>/multirun.yaml`` (the sweep's config as Hydra saved it, with the
+    command line's overrides as typed), else from the first job's ``.hydra/hydra.yaml`` (then
+    the overrides are that job's, swept values resolved).
+    """
+    sweep_dir = Path(sweep_dir)
+    candidates = [sweep_dir / MULTIRUN]
+    try:
+        candidates += [path / HYDRA for path in job_dirs(sweep_dir)[:1]]
+    except SweepDirError:
+        pass
+    for path in candidates:
+        try:
+            config = yaml.safe_load(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError, yaml.YAMLError):
+            continue
+        hydra = config.get("hydra", config) if isinstance(config, dict) else None
+        try:
+            # hydra.mode=MULTIRUN is how Hydra records --multirun itself.
+            overrides = [
+                *(o for o in hydra["overrides"]["hydra"] if o != "hydra.mode=MULTIRUN"),
+                *hydra["overrides"]["task"],
+            ]
+            launcher = hydra["runtime"]["choices"]["hydra/launcher"]
+        except (KeyError, TypeError):
+            continue
+        if not all(isinstance(o, str) for o in overrides) or not isinstance(launcher, str):
+            continue
+        command = shlex.join(["prr-run", "--multirun", *overrides])
+        return SweepProvenance(command, launcher)
+    return None
 
 
 def _job_order(name: str) -> tuple[float, str]:

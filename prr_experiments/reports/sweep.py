@@ -17,7 +17,6 @@ report folder's ``tuned.json`` cannot be read, or the command line is wrong.
 from __future__ import annotations
 
 import argparse
-import importlib.resources
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -76,12 +75,6 @@ class WrittenReport:
     broken: tuple[BrokenRun, ...]
 
 
-def _is_preset(experiment: str) -> bool:
-    """Whether ``experiment`` is one of the shipped ``conf/experiment`` presets."""
-    presets = importlib.resources.files("prr_experiments.conf").joinpath("experiment")
-    return presets.joinpath(f"{experiment}.yaml").is_file()
-
-
 def _relative(path: Path) -> str:
     try:
         return str(Path(path).resolve().relative_to(Path.cwd()))
@@ -91,11 +84,10 @@ def _relative(path: Path) -> str:
 
 def _overview(sweep: SweepRuns, sweep_dir: Path, report_name: str, variables: list[str]) -> Section:
     frame = sweep.runs
-    experiment = frame["cfg.experiment_name"].iloc[0] if "cfg.experiment_name" in frame else ""
     made_by = (
-        f"Made by `prr-run --multirun experiment={experiment} hydra/launcher=joblib`; "
-        if experiment and _is_preset(experiment)
-        else ""
+        f"Made by `{sweep.provenance.command}` (launcher `{sweep.provenance.launcher}`); "
+        if sweep.provenance is not None
+        else "The sweep's command line is not recorded (no readable `multirun.yaml`); "
     )
     summary = sweep.summary()
     overview = Section(
