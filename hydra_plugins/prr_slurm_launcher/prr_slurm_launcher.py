@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import math
 import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -37,13 +36,16 @@ from omegaconf import OmegaConf, open_dict
 
 from prr_experiments.cli.callbacks import recorded_total, sweep_progress
 from prr_experiments.cli.resume import finished_metrics, objective_value
-from prr_experiments.cli.slurm_queue import ENDED_STATES, RUNNING_STATES, query_states
+from prr_experiments.cli.slurm_queue import (
+    ENDED_STATES,
+    GONE,
+    HAS_RESULT,
+    RUNNING_STATES,
+    wait_for_jobs,
+)
 from prr_experiments.io import JOB_FAILURE_FILE, METRICS_FILE, write_json
 
 JOB_FAILED = "job_failed"
-# Polls in a row in which squeue answered but no longer listed a job without a result: the
-# job was purged from the controller (MinJobAge) and will never write one.
-ABSENT_POLLS = 3
 
 
 @dataclass
@@ -88,8 +90,6 @@ class _SweepJob:
     run_dir: Path
     slurm: Any = None  # the submitit job, once submitted
     state: str = "PENDING"
-    absent_polls: int = 0
-    ended_at: float | None = None
 
 
 class PrrSlurmLauncher(SlurmLauncher):
@@ -172,52 +172,29 @@ class PrrSlurmLauncher(SlurmLauncher):
     # -- waiting ----------------------------------------------------------------------------
 
     def _wait(self, jobs: list[_SweepJob], sweep_dir: Path) -> None:
-        """Poll until every job has a result or has ended; print progress as it changes."""
+        """Wait for every job; print the progress line whenever it changes."""
         total = recorded_total(sweep_dir) or len(jobs)
-        waiting = list(jobs)
         last_line = None
-        while True:
-            states = query_states([job.slurm.job_id for job in waiting])
-            now = time.monotonic()
-            for job in waiting:
-                if job.slurm.paths.result_pickle.exists():
-                    job.state = "COMPLETED"
-                    continue
-                if job.slurm.job_id in states:
-                    job.state = states[job.slurm.job_id]
-                    job.absent_polls = 0
-                elif states:
-                    job.absent_polls += 1
-                    if job.absent_polls >= ABSENT_POLLS:
-                        job.state = "GONE"  # purged from the controller without a result
-                if (job.state in ENDED_STATES or job.state == "GONE") and job.ended_at is None:
-                    job.ended_at = now
-            waiting = [
-                job
-                for job in waiting
-                if not job.slurm.paths.result_pickle.exists()
-                and (job.ended_at is None or now - job.ended_at < self.result_wait_s)
-            ]
+
+        def report(states: dict[str, str]) -> None:
+            nonlocal last_line
             finished, failed = sweep_progress(sweep_dir)
-            lost = sum(
-                job.ended_at is not None and not job.slurm.paths.result_pickle.exists()
-                for job in jobs
-            )
-            running = sum(job.state in RUNNING_STATES for job in waiting)
-            pending = sum(
-                job.state not in RUNNING_STATES and job.ended_at is None for job in waiting
-            )
+            lost = sum(state in ENDED_STATES | {GONE} for state in states.values())
+            running = sum(state in RUNNING_STATES for state in states.values())
+            pending = len(states) - running - lost - sum(s == HAS_RESULT for s in states.values())
             line = (
                 f"prr-run: progress {finished + lost}/{total} runs done, {failed + lost} failed; "
                 f"SLURM: {running} running, {pending} pending"
-                + (f", {lost} ended without metrics.json" if lost else "")
             )
             if line != last_line:
                 print(line, flush=True)
                 last_line = line
-            if not waiting:
-                return
-            time.sleep(min(self.poll_s, 1.0) if any(j.ended_at for j in waiting) else self.poll_s)
+
+        states = wait_for_jobs(
+            [job.slurm for job in jobs], self.poll_s, self.result_wait_s, on_poll=report
+        )
+        for job in jobs:
+            job.state = states[job.slurm.job_id]
 
     # -- results ----------------------------------------------------------------------------
 
@@ -275,7 +252,7 @@ class PrrSlurmLauncher(SlurmLauncher):
             warm_id = self._submit(to_run)
             arrays = sorted({job.slurm.job_id.split("_")[0] for job in to_run}, key=int)
             print(
-                f"prr-run: submitted {len(to_run)} jobs as SLURM array "
+                f"prr-run: submitted {len(to_run)} job{'s' * (len(to_run) != 1)} as SLURM array "
                 + ", ".join(arrays)
                 + (f" after the warm-up job {warm_id} (prr-warm)" if warm_id else ""),
                 flush=True,

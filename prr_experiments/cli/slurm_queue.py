@@ -9,6 +9,8 @@ controller still holds, finished ones included for ``MinJobAge`` (300 s by defau
 from __future__ import annotations
 
 import subprocess
+import time
+from collections.abc import Callable
 
 #: States after which a job never runs again (``squeue`` long names).
 ENDED_STATES = frozenset(
@@ -78,3 +80,68 @@ def query_states(job_ids: list[str]) -> dict[str, str]:
     if process.returncode != 0:
         return {}
     return parse_squeue(process.stdout)
+
+
+#: State of a job that has its result file, whatever SLURM says.
+HAS_RESULT = "COMPLETED"
+#: State of a job the controller forgot (purged after MinJobAge) without a result.
+GONE = "GONE"
+# Polls in a row in which squeue answered but no longer listed a job without a result.
+ABSENT_POLLS = 3
+
+
+def wait_for_jobs(
+    jobs: list, poll_s: float, result_wait_s: float, on_poll: Callable | None = None
+) -> dict[str, str]:
+    """Poll SLURM until every submitit job has written its result or has ended.
+
+    Parameters
+    ----------
+    jobs : list of submitit.Job
+        Submitted jobs (``job_id``, ``paths.result_pickle``).
+    poll_s : float
+        Seconds between two ``squeue`` calls (> 0).
+    result_wait_s : float
+        Seconds to keep looking for a result file after SLURM says its job ended (a shared
+        filesystem can show it late).
+    on_poll : callable or None
+        Called after each poll with the dict of states so far (job id to state).
+
+    Returns
+    -------
+    dict of str to str
+        Job id to its last state: :data:`HAS_RESULT` for a job with a result file, else the
+        SLURM state it ended in (``FAILED``, ``CANCELLED``, ...) or :data:`GONE`.
+    """
+    states = {job.job_id: "PENDING" for job in jobs}
+    absent = dict.fromkeys(states, 0)
+    ended_at: dict[str, float] = {}
+    waiting = list(jobs)
+    while True:
+        answered = query_states([job.job_id for job in waiting])
+        now = time.monotonic()
+        for job in waiting:
+            if job.paths.result_pickle.exists():
+                states[job.job_id] = HAS_RESULT
+                continue
+            if job.job_id in answered:
+                states[job.job_id] = answered[job.job_id]
+                absent[job.job_id] = 0
+            elif answered:
+                absent[job.job_id] += 1
+                if absent[job.job_id] >= ABSENT_POLLS:
+                    states[job.job_id] = GONE
+            if states[job.job_id] in ENDED_STATES | {GONE}:
+                ended_at.setdefault(job.job_id, now)
+        waiting = [
+            job
+            for job in waiting
+            if states[job.job_id] != HAS_RESULT
+            and now - ended_at.get(job.job_id, now) <= result_wait_s
+        ]
+        if on_poll is not None:
+            on_poll(states)
+        if not waiting:
+            return states
+        ending = any(job.job_id in ended_at for job in waiting)
+        time.sleep(min(poll_s, 1.0) if ending else poll_s)

@@ -2,7 +2,7 @@
 torque limit; the fair "each controller at its best" comparison.
 
     prr-tune --controller as --trials 60 [--torque-limit 30] [--storage sqlite:///outputs/tune.db]
-             [--report reports/sync-benefit] [override ...]
+             [--report reports/sync-benefit] [--slurm-workers N] [override ...]
 
 The study lives in SQLite storage (``--storage``), so rerunning the same command resumes it
 with more trials. Each trial composes the same config as ``prr-run`` (``controller=<name>`` plus
@@ -10,6 +10,11 @@ the given overrides and the sampled gains) and runs it through
 :func:`prr_experiments.experiment.run_experiment`. Trials whose peak motor torque exceeds the
 limit are infeasible (Optuna constraints), failed runs are penalized. With ``--report``, the
 best result is recorded in ``<report>/tuned.json`` and shown by ``prr-report``.
+
+With ``--slurm-workers N`` the trials run as N SLURM jobs (workers) that share the study's
+storage, each proposing and running trials until its share is done; the command waits for
+them and prints the best as usual (docs/cluster.md says why workers rather than one job per
+trial).
 """
 
 from __future__ import annotations
@@ -59,9 +64,8 @@ def make_objective(controller: str, overrides: list[str], objective: str, torque
     return evaluate
 
 
-def tune(
+def open_study(
     controller: str,
-    trials: int,
     storage: str,
     study_name: str | None = None,
     overrides: list[str] | None = None,
@@ -69,7 +73,7 @@ def tune(
     torque_limit: float = math.inf,
     seed: int = 0,
 ) -> optuna.Study:
-    """Run (or resume) the study and return it."""
+    """Create (or load) the study, with the default gains queued as its first trial."""
     if controller not in SEARCH_SPACES:
         raise ValueError(
             f"controller = {controller!r} is not allowed; allowed: {list(SEARCH_SPACES)}"
@@ -88,8 +92,119 @@ def tune(
         # Start from the documented defaults, so the best can only improve on them.
         defaults = load_config([f"controller={controller}"]).controller
         study.enqueue_trial({key: float(defaults[key]) for key in SEARCH_SPACES[controller]})
-    study.optimize(make_objective(controller, overrides, objective, torque_limit), n_trials=trials)
     return study
+
+
+def tune(
+    controller: str,
+    trials: int,
+    storage: str,
+    study_name: str | None = None,
+    overrides: list[str] | None = None,
+    objective: str = "position_err_rms_mm",
+    torque_limit: float = math.inf,
+    seed: int = 0,
+) -> optuna.Study:
+    """Run (or resume) the study and return it."""
+    study = open_study(controller, storage, study_name, overrides, objective, torque_limit, seed)
+    study.optimize(
+        make_objective(controller, list(overrides or []), objective, torque_limit), n_trials=trials
+    )
+    return study
+
+
+def run_worker(study_name: str, storage: str, trials: int, seed: int) -> int:
+    """One worker of a study that several processes share through its storage.
+
+    Parameters
+    ----------
+    study_name, storage : str
+        The study :func:`open_study` created.
+    trials : int
+        Trials this worker runs.
+    seed : int
+        The worker's own sampler seed (workers with one seed would propose the same gains).
+
+    Returns
+    -------
+    int
+        The number of trials in the study when this worker finished.
+    """
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.load_study(
+        study_name=study_name, storage=storage, sampler=optuna.samplers.TPESampler(seed=seed)
+    )
+    attrs = study.user_attrs
+    study.optimize(
+        make_objective(
+            attrs["controller"], attrs["overrides"], attrs["objective"], attrs["torque_limit_Nm"]
+        ),
+        n_trials=trials,
+    )
+    return len(study.trials)
+
+
+def split_trials(trials: int, workers: int) -> list[int]:
+    """``trials`` shared among at most ``workers`` workers, the first ones taking one more."""
+    workers = min(workers, trials)
+    return [trials // workers + (i < trials % workers) for i in range(workers)]
+
+
+def tune_on_slurm(
+    study: optuna.Study,
+    storage: str,
+    trials: int,
+    workers: int,
+    folder: Path,
+    seed: int = 0,
+    partition: str | None = None,
+    timeout_min: int = 60,
+    poll_s: float = 10.0,
+) -> list[str]:
+    """Run ``trials`` more trials of ``study`` as ``workers`` SLURM jobs sharing ``storage``.
+
+    Each job is a :func:`run_worker` (one core, 2 GB) with its own seed; the study's storage
+    must be reachable from every node (SQLite on a shared filesystem for a few workers, an
+    RDB server for many). Returns the ids of the workers' jobs.
+
+    Raises
+    ------
+    RuntimeError
+        If a worker ended without finishing its trials (its SLURM state and log).
+    """
+    import submitit
+
+    from prr_experiments.cli.slurm_queue import HAS_RESULT, wait_for_jobs
+
+    executor = submitit.AutoExecutor(folder=str(Path(folder) / "%j"), cluster="slurm")
+    executor.update_parameters(
+        name="prr-tune",
+        timeout_min=timeout_min,
+        cpus_per_task=1,
+        mem_gb=2,
+        slurm_partition=partition,
+        slurm_array_parallelism=workers,
+    )
+    shares = split_trials(trials, workers)
+    jobs = executor.map_array(
+        run_worker,
+        [study.study_name] * len(shares),
+        [storage] * len(shares),
+        shares,
+        [seed + 1 + worker for worker in range(len(shares))],
+    )
+    print(f"prr-tune: {len(jobs)} SLURM workers ({jobs[0].job_id.split('_')[0]}), {shares} trials")
+    states = wait_for_jobs(jobs, poll_s, result_wait_s=15.0)
+    lost = [
+        f"{job.job_id} ended {states[job.job_id]} (log: {job.paths.stderr})"
+        for job in jobs
+        if states[job.job_id] != HAS_RESULT
+    ]
+    if lost:
+        raise RuntimeError("SLURM workers failed: " + "; ".join(lost))
+    for job in jobs:
+        job.results()  # raises a worker's own exception
+    return [job.job_id for job in jobs]
 
 
 def best_feasible(study: optuna.Study) -> optuna.trial.FrozenTrial | None:
@@ -130,23 +245,45 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--torque-limit", type=float, default=math.inf, help="N*m")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--report", type=Path, default=None, help="report folder for tuned.json")
+    parser.add_argument(
+        "--slurm-workers",
+        type=int,
+        default=0,
+        help="run the trials as this many SLURM jobs sharing --storage (default 0: here)",
+    )
+    parser.add_argument("--slurm-partition", default=None, help="SLURM partition of the workers")
+    parser.add_argument("--slurm-timeout-min", type=int, default=60, help="per worker")
+    parser.add_argument("--slurm-poll-s", type=float, default=10.0, help="squeue poll period")
     parser.add_argument("overrides", nargs="*", help="prr-run overrides, e.g. payload=one_kg")
     args = parser.parse_args(argv)
     if args.trials < 1:
         parser.error(f"--trials = {args.trials} is not allowed: at least 1")
     if args.storage.startswith("sqlite:///"):
         Path(args.storage.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
+    if args.slurm_workers < 0:
+        parser.error(f"--slurm-workers = {args.slurm_workers} is not allowed: 0 or more")
+    if args.slurm_workers and args.storage.startswith("sqlite:///:memory:"):
+        parser.error("--storage = sqlite:///:memory: is not allowed with --slurm-workers")
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = tune(
-        args.controller,
-        args.trials,
-        args.storage,
-        args.study,
-        args.overrides,
-        args.objective,
-        args.torque_limit,
-        args.seed,
-    )
+    settings = (args.study, args.overrides, args.objective, args.torque_limit, args.seed)
+    if args.slurm_workers:
+        study = open_study(args.controller, args.storage, *settings)
+        tune_on_slurm(
+            study,
+            args.storage,
+            args.trials,
+            args.slurm_workers,
+            Path(args.storage.removeprefix("sqlite:///")).parent / "prr-tune-slurm"
+            if args.storage.startswith("sqlite:///")
+            else Path("outputs") / "prr-tune-slurm",
+            args.seed,
+            args.slurm_partition,
+            args.slurm_timeout_min,
+            args.slurm_poll_s,
+        )
+        study = optuna.load_study(study_name=study.study_name, storage=args.storage)
+    else:
+        study = tune(args.controller, args.trials, args.storage, *settings)
     best = best_feasible(study)
     if best is None:
         raise SystemExit(
