@@ -16,7 +16,7 @@ run: $(STAMP)
 	$(BIN)/prr-run
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n auto
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup
 
 lint: $(STAMP)
 	$(BIN)/ruff check prr_experiments hydra_plugins tests scripts

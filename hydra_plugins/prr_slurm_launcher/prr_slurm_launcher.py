@@ -20,8 +20,8 @@ hydra-submitit-launcher's SLURM launcher, with what a sweep on a real cluster ne
 - arrays of at most ``max_array_size`` jobs (SLURM's ``MaxArraySize`` is 1001 by default).
 """
 
-from __future__ import annotations
-
+# No `from __future__ import annotations`: Hydra's plugin scan runs this module before it is
+# in sys.modules, where dataclasses cannot resolve string annotations.
 import math
 import sys
 from dataclasses import dataclass
@@ -217,7 +217,14 @@ class PrrSlurmLauncher(SlurmLauncher):
         from submitit.core.utils import FailedJobError, UncompletedJobError
 
         if not job.slurm.paths.result_pickle.exists():
-            return self._failure(job, f"ended {job.state} without writing {METRICS_FILE}")
+            if job.state == GONE:
+                why = (
+                    f"left SLURM's queue without writing {METRICS_FILE} (cancelled while "
+                    "pending, or purged after MinJobAge)"
+                )
+            else:
+                why = f"ended {job.state} without writing {METRICS_FILE}"
+            return self._failure(job, why)
         try:
             return job.slurm.results()[0]
         except (FailedJobError, UncompletedJobError) as error:

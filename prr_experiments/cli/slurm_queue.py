@@ -83,7 +83,7 @@ def query_states(job_ids: list[str]) -> dict[str, str]:
 
 
 #: State of a job that has its result file, whatever SLURM says.
-HAS_RESULT = "COMPLETED"
+HAS_RESULT = "RESULT"
 #: State of a job the controller forgot (purged after MinJobAge) without a result.
 GONE = "GONE"
 # Polls in a row in which squeue answered but no longer listed a job without a result.
