@@ -3,7 +3,7 @@ import math
 
 import optuna
 
-from prr_experiments.cli.tune import best_feasible, record, tune
+from prr_experiments.cli.tune import best_feasible, record, split_trials, tune
 from prr_experiments.reports.findings import tuned_section
 from prr_experiments.reports.load import read_tuned
 
@@ -29,3 +29,10 @@ def test_tuning_respects_the_torque_limit_resumes_and_records(tmp_path):
     assert entry["trials"] == 6 and entry["torque_limit_Nm"] == 25.0
     table = tuned_section(read_tuned(path)).blocks[-1]
     assert table["controller"].tolist() == ["pd"]
+
+
+def test_trials_are_split_among_workers_exactly():
+    assert split_trials(5, 2) == [3, 2]
+    assert split_trials(6, 3) == [2, 2, 2]
+    assert split_trials(2, 4) == [1, 1]  # never a worker with nothing to do
+    assert sum(split_trials(150, 16)) == 150

@@ -48,6 +48,10 @@ def test_report_files_and_summary(sweep):
     page = (report / "report.html").read_text()
     assert "data:image/png;base64," in page and "src='against" not in page  # self-contained
     assert "progress 12/12 runs done, 6 failed" in process.stdout
+    # Made by the sweep's own command line (from multirun.yaml), not a fixed one.
+    made_by = f"Made by `prr-run --multirun hydra.sweep.dir={root}/sweep controller=as,adaptive,pd"
+    assert made_by in (report / "report.md").read_text()
+    assert "report.name=test` (launcher `basic`)" in (report / "report.md").read_text()
 
 
 def test_failed_runs_are_listed_with_reasons(sweep):
