@@ -9,6 +9,7 @@ import json
 import os
 import shutil
 import subprocess
+import time
 from pathlib import Path
 
 import optuna
@@ -70,16 +71,22 @@ def slurm_cluster():
             assert stopped.returncode == 0, stopped.stderr
 
 
-def _states(job_ids: list[str]) -> dict[str, str]:
-    """SLURM's own view of the jobs (finished ones stay listed for MinJobAge = 300 s)."""
-    output = subprocess.run(
-        ["squeue", "--noheader", "--array", "--states=all", "--format=%i|%T", "--jobs"]
-        + [",".join(sorted({j.split("_")[0] for j in job_ids}))],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout
-    return dict(line.split("|") for line in output.split())
+def _states(job_ids: list[str], settle_s: float = 30.0) -> dict[str, str]:
+    """SLURM's own view of the jobs (finished ones stay listed for MinJobAge = 300 s), once
+    none is still winding down: a job's result file is written before SLURM calls it ended."""
+    deadline = time.monotonic() + settle_s
+    while True:
+        output = subprocess.run(
+            ["squeue", "--noheader", "--array", "--states=all", "--format=%i|%T", "--jobs"]
+            + [",".join(sorted({j.split("_")[0] for j in job_ids}))],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        states = dict(line.split("|") for line in output.split())
+        if not set(states.values()) & {"RUNNING", "COMPLETING"} or time.monotonic() > deadline:
+            return states
+        time.sleep(0.5)
 
 
 def _submitted(stdout: str) -> tuple[str, str | None]:
@@ -177,7 +184,7 @@ def test_resume_after_scancel_submits_only_the_cancelled_job(slurm_cluster, tmp_
         lines.append(line)
         if "as SLURM array" in line:
             array, _ = _submitted(line)
-            assert _states([f"{array}_1"])[f"{array}_1"] == "PENDING"
+            assert _states([f"{array}_1"], settle_s=0)[f"{array}_1"] == "PENDING"
             subprocess.run(["scancel", f"{array}_1"], check=True)
     lines += sweep_run.stdout.readlines()
     assert sweep_run.wait(timeout=300) == 0
