@@ -245,3 +245,16 @@ def test_tune_workers_share_one_sqlite_study(slurm_cluster, tmp_path):
     gains = {tuple(sorted(t.params.items())) for t in study.trials}
     assert len(gains) == 5  # the workers' own seeds: no trial proposed twice
     assert "prr-tune: study 'pd-slurm', 5 trials" in process.stdout
+
+
+def test_without_slurm_it_skips_with_the_reason_unless_ci_requires_it(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    monkeypatch.setattr(Path, "exists", lambda self: False)
+    reason = _unavailable()
+    assert reason.startswith("SLURM is not installed (slurmctld, slurmd, sbatch, munged missing)")
+    monkeypatch.delenv("CI", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="SLURM is not installed"):
+        _skip_or_fail(reason)
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="CI=true requires the SLURM tests to run"):
+        _skip_or_fail(reason)
