@@ -16,11 +16,11 @@ run: $(STAMP)
 	$(BIN)/prr-run
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n auto
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup
 
 lint: $(STAMP)
-	$(BIN)/ruff check prr_experiments tests scripts
-	$(BIN)/ruff format --check prr_experiments tests scripts
+	$(BIN)/ruff check prr_experiments hydra_plugins tests scripts
+	$(BIN)/ruff format --check prr_experiments hydra_plugins tests scripts
 
 bench: $(STAMP)
 	$(BIN)/prr-bench

@@ -90,6 +90,14 @@ def progress_line(
     return line
 
 
+def recorded_total(sweep_dir: Path) -> int | None:
+    """The number of runs :meth:`SweepCallback.on_multirun_start` recorded, None if unknown."""
+    try:
+        return int(json.loads((sweep_dir / PROGRESS_FILE).read_text())["total"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
 class SweepCallback(Callback):
     """Prints ``done / total``, a bar and the time left after each job, and writes the report
     at the end of a sweep."""

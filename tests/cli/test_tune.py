@@ -5,7 +5,7 @@ import re
 import optuna
 import pytest
 
-from prr_experiments.cli.tune import best_feasible, main, record, tune
+from prr_experiments.cli.tune import best_feasible, main, record, split_trials, tune
 from prr_experiments.reports.findings import tuned_section
 from prr_experiments.reports.load import read_tuned
 
@@ -50,3 +50,10 @@ def test_command_shows_a_progress_bar_with_the_time_left(tmp_path, capsys):
     bar = capsys.readouterr().err
     # tqdm's bar through Optuna: trials done of the total, [elapsed<left].
     assert "2/2" in bar and re.search(r"\[\d+:\d\d<\d+:\d\d", bar), bar
+
+
+def test_trials_are_split_among_workers_exactly():
+    assert split_trials(5, 2) == [3, 2]
+    assert split_trials(6, 3) == [2, 2, 2]
+    assert split_trials(2, 4) == [1, 1]  # never a worker with nothing to do
+    assert sum(split_trials(150, 16)) == 150
