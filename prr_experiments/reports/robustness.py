@@ -18,21 +18,27 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
 
-from prr_experiments.io import write_atomic, write_figure, write_parquet  # noqa: E402
-from prr_experiments.reports.forest import plot_forest  # noqa: E402
-from prr_experiments.reports.load import collect  # noqa: E402
-from prr_experiments.reports.render import (  # noqa: E402
+from prr_experiments.io import write_atomic, write_figure, write_parquet
+from prr_experiments.reports.analysis import surviving_fraction
+from prr_experiments.reports.forest import plot_forest
+from prr_experiments.reports.load import collect
+from prr_experiments.reports.render import (
     Figure,
     Section,
     render_html,
     render_markdown,
 )
-from prr_experiments.reports.replicates import replicate_rows  # noqa: E402
-from prr_experiments.reports.statistics import pair_replicates, ratio_summary  # noqa: E402
+from prr_experiments.reports.replicates import replicate_rows
+from prr_experiments.reports.statistics import (
+    RESAMPLES,
+    SEED,
+    pair_replicates,
+    ratio_summary,
+)
 
 ARM = "cfg.study.arm"
 CONDITION = "cfg.study.condition"
@@ -45,12 +51,24 @@ METRICS = (
     ("tracking_err_rms_mm", "joint-space tracking error e, RMS", "mm"),
     ("sync_err_rms_mm_s", "synchronization error eps, RMS", "mm/s"),
     ("phi_err_rms_deg", "orientation error, RMS", "deg"),
-    ("control_effort_N2m2s", "control effort, integral of the squared torques", "N^2 m^2 s"),
-    ("torque_chatter_rms_Nm", "torque chattering, RMS of the sample-to-sample change", "N*m"),
+    (
+        "control_effort_N2m2s",
+        "control effort, integral of the squared torques",
+        "N^2 m^2 s",
+    ),
+    (
+        "torque_chatter_rms_Nm",
+        "torque chattering, RMS of the sample-to-sample change",
+        "N*m",
+    ),
 )
 HEADLINE = METRICS[0][0]
 #: Partner arm prefixes, in the order of the report's columns.
-PARTNERS = (("adaptive", "plain adaptive"), ("matched", "matched adaptive"), ("pd", "PD"))
+PARTNERS = (
+    ("adaptive", "plain adaptive"),
+    ("matched", "matched adaptive"),
+    ("pd", "PD"),
+)
 
 
 class StudyError(ValueError):
@@ -140,7 +158,7 @@ def tally(summary: pd.DataFrame) -> dict:
     better = defined["differs"] & (defined["ci_high"] < 1.0)
     worse = defined["differs"] & (defined["ci_low"] > 1.0)
     return {
-        "conditions": int(len(defined)),
+        "conditions": len(defined),
         "better": int(better.sum()),
         "worse": int(worse.sum()),
         "same": int(len(defined) - better.sum() - worse.sum()),
@@ -248,6 +266,55 @@ def leg_error_figure(runs: pd.DataFrame, condition: str, arms: list[str], report
     return Figure(name, f"each leg's tracking error in {condition} (replicate 0)")
 
 
+def surviving_table(results: dict, order: list[str], metric: str = HEADLINE) -> pd.DataFrame:
+    """Per condition and A-S arm: how much of its benefit over plain adaptive survives gain
+    matching, ``(1 - median r_matched) / (1 - median r_adaptive)``, with a 95 % paired bootstrap
+    interval (each replicate's two ratios share its A-S run, so they are resampled together).
+    Undefined where the interval of ``r_adaptive`` includes 1: no benefit to attribute."""
+    from scipy.stats import bootstrap
+
+    rows = []
+    by_arm: dict[str, dict] = {}
+    for comparison, result in results.items():
+        by_arm.setdefault(comparison.a, {})[comparison.partner] = result
+    for arm, partners in by_arm.items():
+        if "plain adaptive" not in partners or "matched adaptive" not in partners:
+            continue
+        adaptive, matched = partners["plain adaptive"], partners["matched adaptive"]
+        summary = adaptive["summaries"][metric].set_index(CONDITION)
+        for condition in order:
+            a = adaptive["pairs"][adaptive["pairs"][CONDITION] == condition]
+            m = matched["pairs"][matched["pairs"][CONDITION] == condition]
+            both = a.merge(m, on=[CONDITION, "replicate"], suffixes=("_ad", "_m"))
+            row = {"arm": arm, "condition": condition, "pairs": len(both)}
+            if len(both) < 2 or condition not in summary.index:
+                rows.append(row | {"surviving": np.nan, "low": np.nan, "high": np.nan})
+                continue
+            r_ad = np.abs(both[f"{metric}_a_ad"]) / np.abs(both[f"{metric}_b_ad"])
+            r_m = np.abs(both[f"{metric}_a_m"]) / np.abs(both[f"{metric}_b_m"])
+            point = surviving_fraction(r_ad.to_numpy(), r_m.to_numpy())
+            low = high = np.nan
+            stats = summary.loc[condition]
+            benefit = stats["differs"] and stats["ci_high"] < 1.0
+            if benefit and np.ptp(r_ad) + np.ptp(r_m) > 0:
+                interval = bootstrap(
+                    (r_ad.to_numpy(), r_m.to_numpy()),
+                    surviving_fraction,
+                    paired=True,
+                    vectorized=False,
+                    n_resamples=min(RESAMPLES, 2000),
+                    method="percentile",
+                    random_state=SEED,
+                ).confidence_interval
+                low, high = interval.low, interval.high
+            elif benefit:
+                low = high = point
+            else:
+                point = np.nan
+            rows.append(row | {"surviving": point, "low": low, "high": high})
+    return pd.DataFrame(rows)
+
+
 def pooled(results: dict) -> pd.DataFrame:
     """Per comparison: the tally of the headline metric over the conditions."""
     rows = []
@@ -306,16 +373,19 @@ def write_robustness_report(
     sections = [Section(None, lead)]
     label = METRICS[0][1] + " (" + METRICS[0][2] + ")"
     sections.append(Section("Main finding", main_finding(results, label)))
+    # PD at its untuned default gains is 5-200x worse than A-S: on the shared ratio axis it
+    # would flatten every other panel, so it is in the tables only.
+    plotted = [c for c in found if c.b != "pd_default"] or found
     forest = {
         c.label: results[c]["summaries"][HEADLINE].rename(columns={CONDITION: "condition"})
-        for c in found
+        for c in plotted
     }
     headline_figure = plot_forest(forest, order, report_dir, "forest.png", HEADLINE)
     sync_forest = {
         c.label: results[c]["summaries"]["sync_err_rms_mm_s"].rename(
             columns={CONDITION: "condition"}
         )
-        for c in found
+        for c in plotted
         if "sync_err_rms_mm_s" in results[c]["summaries"]
     }
     blocks = [headline_figure, pooled(results)]
@@ -335,6 +405,22 @@ def write_robustness_report(
                     "interval (* where it excludes 1), and the probability that A-S is better "
                     "in a pair.",
                     condition_table(results, metric, order),
+                ],
+            )
+        )
+    survived = surviving_table(results, order)
+    if not survived.empty:
+        sections.append(
+            Section(
+                "Is it synchronization or more damping? (gain matching, issue 16)",
+                [
+                    "The share of A-S's benefit over plain adaptive that survives against "
+                    "plain adaptive with A-S's own e_dot and e gains (matched adaptive): 1 "
+                    "means all of it is the synchronization (the coupling term and A-S's own "
+                    "u in Y theta_hat), 0 all of it the larger velocity gain, below 0 the "
+                    "matched controller beats A-S. 95 % paired bootstrap interval; '-' where "
+                    "A-S has no benefit over plain adaptive to attribute.",
+                    survived,
                 ],
             )
         )
