@@ -69,6 +69,7 @@ TARGETS = {
     "control_period_us": 10.0,
     "control_period_over_mujoco_step": 0.7,
     "sweep_job_overhead_ms": 50.0,
+    "sweep_job_overhead_beyond_hydra_ms": 50.0,
     "study_efficiency": 0.75,
 }
 
@@ -415,7 +416,8 @@ def report(numbers: dict) -> str:
         lines.append(
             f"{'serial sweep, per job (ms)':34s}{numbers['sweep_job_ms']:12.1f}"
             f"   (simulation {numbers['sweep_job_simulation_ms']:.1f}, compose and the rest"
-            f" {numbers['sweep_job_overhead_ms']:.1f} beyond compose)"
+            f" {numbers['sweep_job_overhead_ms']:.1f} beyond compose, of it"
+            f" {numbers['sweep_job_overhead_beyond_hydra_ms']:.1f} beyond Hydra's second compose)"
         )
     if "sweep_wall_s" in numbers:
         runs = numbers["sweep_runs"]

@@ -6,7 +6,10 @@ and the wall time and efficiency of a whole study on this machine's cores.
 * ``sweep_job_overhead_ms``: per job of a serial in-process sweep (Hydra's basic launcher),
   ``(wall(N jobs) - wall(1 job)) / (N - 1)`` (so the process start and the imports cancel),
   minus the composition and minus the job's simulation time (the compiled loop): what is left
-  is the ``.hydra`` files, logging, our setup, parquet, metrics and callbacks.
+  is Hydra's second composition of each job (its sweeper composes every job once up front to
+  validate the batch, ``Sweeper.validate_batch_is_legal``), the ``.hydra`` files, logging, our
+  setup, parquet, metrics and callbacks; ``sweep_job_overhead_beyond_hydra_ms`` subtracts that
+  second composition too.
 * the study: a ``prr-run --multirun`` grid through the joblib launcher on every core, its
   simulated control periods (samples x replicates of every run, from ``metrics.json``) per
   wall second, and that rate over the ideal ``cores / control_period_effects`` (the cores
@@ -86,10 +89,14 @@ def bench_job_overhead(compose_ms: float, jobs: int = 21) -> dict:
     setup = build_experiment(load_config(["output.figures=false"])).setup
     execute(setup)
     simulation = min(_timed(lambda: execute(setup)) for _ in range(5))
+    overhead = per_job * 1e3 - compose_ms - simulation * 1e3
     return {
         "sweep_job_ms": per_job * 1e3,
         "sweep_job_simulation_ms": simulation * 1e3,
-        "sweep_job_overhead_ms": per_job * 1e3 - compose_ms - simulation * 1e3,
+        "sweep_job_overhead_ms": overhead,
+        # Hydra's sweeper composes every job once more before launching any
+        # (Sweeper.validate_batch_is_legal), a second compose per job that is Hydra's own.
+        "sweep_job_overhead_beyond_hydra_ms": overhead - compose_ms,
     }
 
 

@@ -298,6 +298,11 @@ def main(argv: list[str] | None = None) -> None:
     if args.slurm_workers and args.storage.startswith("sqlite:///:memory:"):
         parser.error("--storage = sqlite:///:memory: is not allowed with --slurm-workers")
     optuna.logging.set_verbosity(optuna.logging.WARNING)
+    if tune_conditions.wanted(args):
+        if args.slurm_workers:
+            parser.error("--slurm-workers is not allowed with --experiment or --condition")
+        tune_conditions.run(args, parser)
+        return
     settings = (args.study, args.overrides, args.objective, args.torque_limit, args.seed)
     if args.slurm_workers:
         study = open_study(args.controller, args.storage, *settings)

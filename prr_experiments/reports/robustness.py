@@ -132,8 +132,8 @@ def _interval(row) -> str:
 
 
 def condition_table(results: dict, metric: str, order: list[str]) -> pd.DataFrame:
-    """One row per condition, one column per comparison: ratio [95 % interval] (``*``: the
-    interval excludes 1), with P(improvement) and n of the first comparison."""
+    """One row per condition; per comparison its ratio [95 % interval] (``*``: the interval
+    excludes 1) and the probability that A-S is better in a pair."""
     table = pd.DataFrame({"condition": order})
     for comparison, result in results.items():
         summary = result["summaries"][metric].set_index(CONDITION)
@@ -147,7 +147,7 @@ def condition_table(results: dict, metric: str, order: list[str]) -> pd.DataFram
                 cells.append("-")
                 chances.append(np.nan)
         table[comparison.label] = cells
-        table[f"P(better) vs {comparison.partner}"] = chances
+        table[f"P(A-S better), {comparison.label}"] = chances
     return table
 
 

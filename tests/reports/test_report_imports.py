@@ -1,10 +1,11 @@
 """``prr-report`` never imports Optuna: it reads tuned results, it does not tune."""
 
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path
+
+from prr_experiments.search_spaces import SEARCH_SPACES
 
 COMMITTED_TUNED = Path(__file__).resolve().parents[2] / "reports" / "sync-benefit" / "tuned.json"
 
@@ -22,7 +23,11 @@ def test_a_report_with_tuned_gains_does_not_import_optuna(small_sweep, tmp_path)
     # the report once imported prr-tune, and with it Optuna: give the report one to show.
     report = tmp_path / "reports" / "r"
     report.mkdir(parents=True)
-    shutil.copy(COMMITTED_TUNED, report / "tuned.json")
+    # The committed gains with A-S's Gamma at the low end of today's range (the ranges have
+    # been widened since that study, so its own gains are no longer at an edge).
+    tuned = json.loads(COMMITTED_TUNED.read_text())
+    tuned["as"]["gains"]["Gamma"] = SEARCH_SPACES["as"]["Gamma"][0]
+    (report / "tuned.json").write_text(json.dumps(tuned))
     process = subprocess.run(
         [sys.executable, "-c", SCRIPT, str(small_sweep), "--name", "r"]
         + ["--out-root", str(tmp_path / "reports")],

@@ -51,3 +51,24 @@ def test_report_regenerates_with_independently_recomputed_ratios(tmp_path):
             assert len(row) == 1 and row["n"].iloc[0] == 3
             assert np.isclose(row["median_ratio"].iloc[0], expected, rtol=1e-12)
             assert row["ci_low"].iloc[0] <= expected <= row["ci_high"].iloc[0]
+
+
+def test_condition_table_keeps_each_comparisons_probability(tmp_path):
+    """Two comparisons with the same kind of partner (as two A-S arms against their own plain
+    adaptive would be): each keeps its own P(better) column."""
+    from prr_experiments.reports.robustness import Comparison, compare, condition_table, study_rows
+
+    _, rows = study_rows(SWEEP)
+    results = {
+        c: compare(rows, c)
+        for c in (
+            Comparison("as_paper", "adaptive_paper", "plain adaptive"),
+            Comparison("as_paper", "matched_paper", "plain adaptive"),
+        )
+    }
+    table = condition_table(results, "position_err_rms_mm", ["train_nominal", "train_step_leg1"])
+    for comparison, result in results.items():
+        summary = result["summaries"]["position_err_rms_mm"].set_index("cfg.study.condition")
+        column = table[f"P(A-S better), {comparison.label}"].to_numpy()
+        expected = summary.loc[["train_nominal", "train_step_leg1"], "p_improvement"].to_numpy()
+        np.testing.assert_array_equal(column, expected)
