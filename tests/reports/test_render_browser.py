@@ -18,7 +18,7 @@ import pytest
 from tests.cli.conftest import run_cli
 
 REPORTS = Path(__file__).resolve().parents[2] / "reports"
-COMMITTED = ("paper", "sync-benefit", "gain-sweep")
+COMMITTED = ("paper", "sync-benefit", "gain-sweep", "robustness")
 CHROMIUM = "/usr/bin/chromium"
 CHROMEDRIVER = "/usr/bin/chromedriver"
 #: Chromium's switches for a closed network and a root user: without them it waits on
