@@ -304,9 +304,16 @@ class Controller:
                 previous_transpose=np.zeros((3, count)),
                 previous_friction=np.zeros((3, count)),
                 filtered_force=np.zeros(3),
+                momentum=np.zeros((3, count)),
+                transpose=np.zeros((3, count)),
+                friction=np.zeros((3, count)),
+                prediction=np.zeros((3, count)),
+                gain_regressor=np.zeros((count, 3)),
+                correction=np.zeros((count, count)),
             ),
             desired_terms=new_state_terms(),
             measured_terms=new_state_terms(),
+            regressor=np.zeros((3, count)),
         )
 
     def step(self, state: ControllerState, reference, q, q_dot) -> ControlSignals:

@@ -15,7 +15,7 @@ from prr_experiments.control.records import EstimatorMode
 from prr_experiments.robot.dynamics import friction_regressor_into, prediction_regressors_into
 from prr_experiments.robot.geometry import N_PARAMETERS
 from prr_experiments.robot.kinematics import inverse3_into
-from prr_experiments.robot.linalg import mat_mat, mat_mat_t, mat_t_vec, mat_vec
+from prr_experiments.robot.linalg import mat_vec
 
 
 @jit(inline=True)
@@ -48,25 +48,43 @@ def spectral_norm(gain, vector):
 
 
 @jit(inline=True)
-def update_gain_matrix(gain, prediction_regressor, forgetting_rate, dt):
+def update_gain_matrix(gain, prediction_regressor, forgetting_rate, dt, gain_regressor, correction):
     """One exact step of ``d(P^-1)/dt = -lambda P^-1 + W^T W`` (Euler in ``P^-1``).
 
     ``P^-1 <- (1 - lambda dt) P^-1 + dt W^T W``, written with the matrix-inversion lemma so
     only a 3x3 system is solved:
     ``P <- [P - P W^T (((1 - lambda dt)/dt) I + W P W^T)^-1 W P] / (1 - lambda dt)``.
     ``P`` stays symmetric positive semi-definite for any ``dt`` (no step-size limit), and the
-    directions with ``P = 0`` (parameters not estimated) stay zero.
+    directions with ``P = 0`` (parameters not estimated) stay zero. ``gain_regressor`` (n, 3)
+    and ``correction`` (n, n) are work arrays.
     """
     keep = 1.0 - forgetting_rate * dt
-    pw = mat_mat_t(gain, prediction_regressor)  # (6, 3)
-    inner = mat_mat(prediction_regressor, pw)  # (3, 3)
-    for r in range(3):
-        inner[r, r] += keep / dt
+    count = gain.shape[0]
+    pw = gain_regressor
+    for r in range(count):
+        for j in range(3):
+            total = 0.0
+            for c in range(count):
+                total += gain[r, c] * prediction_regressor[j, c]
+            pw[r, j] = total
+    inner = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            total = 0.0
+            for c in range(count):
+                total += prediction_regressor[i, c] * pw[c, j]
+            inner[i, j] = total
+        inner[i, i] += keep / dt
     inner_inv = np.empty((3, 3))
     if inverse3_into(inner, inner_inv) == 0.0:
         return
-    correction = mat_mat_t(mat_mat(pw, inner_inv), pw)
-    count = gain.shape[0]
+    for r in range(count):
+        # (P W^T) (inner^-1) row r, then times (P W^T)^T.
+        a0 = pw[r, 0] * inner_inv[0, 0] + pw[r, 1] * inner_inv[1, 0] + pw[r, 2] * inner_inv[2, 0]
+        a1 = pw[r, 0] * inner_inv[0, 1] + pw[r, 1] * inner_inv[1, 1] + pw[r, 2] * inner_inv[2, 1]
+        a2 = pw[r, 0] * inner_inv[0, 2] + pw[r, 1] * inner_inv[1, 2] + pw[r, 2] * inner_inv[2, 2]
+        for c in range(count):
+            correction[r, c] = a0 * pw[c, 0] + a1 * pw[c, 1] + a2 * pw[c, 2]
     for r in range(count):
         for c in range(count):
             gain[r, c] = (gain[r, c] - correction[r, c]) / keep
@@ -122,9 +140,9 @@ def update_estimate(
     gain = estimate.gain
     count = theta_hat.shape[0]
     alpha = math.exp(-params.filter_rate * period)
-    momentum = np.zeros((3, count))
-    transpose = np.zeros((3, count))
-    friction = np.zeros((3, count))
+    momentum = estimate.momentum
+    transpose = estimate.transpose
+    friction = estimate.friction
     prediction_regressors_into(terms, pose_rate, momentum, transpose, friction)
     if count > N_PARAMETERS:
         # The friction force is F_v(q_dot) = Y_v theta, with the per-leg columns at q_dot.
@@ -143,7 +161,7 @@ def update_estimate(
     for r in range(3):
         filtered_force[r] = alpha * filtered_force[r] + (1.0 - alpha) * applied_force[r]
     # W theta = F[F_a] for the true theta (no acceleration needed).
-    prediction = np.empty((3, count))
+    prediction = estimate.prediction
     for r in range(3):
         for c in range(count):
             prediction[r, c] = (
@@ -153,19 +171,34 @@ def update_estimate(
             )
     prediction_error = np.zeros(3)
     if params.mode == EstimatorMode.COMPOSITE:
-        prediction_error = mat_vec(prediction, theta_hat)
         for r in range(3):
-            prediction_error[r] -= filtered_force[r]
+            total = -filtered_force[r]
+            for c in range(count):
+                total += prediction[r, c] * theta_hat[c]
+            prediction_error[r] = total
     elif params.mode == EstimatorMode.ORACLE:
         # Simulation only: the true parameters are known here and nowhere else.
-        prediction_error = mat_vec(prediction, theta_hat - params.theta_true)
+        for r in range(3):
+            total = 0.0
+            for c in range(count):
+                total += prediction[r, c] * (theta_hat[c] - params.theta_true[c])
+            prediction_error[r] = total
     if params.mode == EstimatorMode.COMPOSITE or params.mode == EstimatorMode.ORACLE:
         norm = spectral_norm(gain, estimate.norm_vector)
         forgetting_rate = params.forgetting * (1.0 - norm / params.gain_bound)
-        update_gain_matrix(gain, prediction, forgetting_rate, period)
+        update_gain_matrix(
+            gain, prediction, forgetting_rate, period, estimate.gain_regressor, estimate.correction
+        )
     # theta_hat_dot = -P (Y^T r + W^T e_1); P is zero on the parameters not estimated.
-    drive = mat_t_vec(regressor, sliding) + mat_t_vec(prediction, prediction_error)
-    step = mat_vec(gain, drive)
+    drive = np.empty(count)
+    for c in range(count):
+        total = 0.0
+        for r in range(3):
+            total += regressor[r, c] * sliding[r] + prediction[r, c] * prediction_error[r]
+        drive[c] = total
     for k in range(count):
-        theta_hat[k] -= period * step[k] * params.estimated[k]
+        step = 0.0
+        for c in range(count):
+            step += gain[k, c] * drive[c]
+        theta_hat[k] -= period * step * params.estimated[k]
     return prediction_error

@@ -33,8 +33,21 @@ def desired_joint_motion(geometry, reference, desired, with_basis):
     if status != STATUS_OK:
         return False, np.zeros(3), np.zeros(3)
     jac_d = desired.jacobian
-    q_d_dot = mat_vec(jac_d, reference.rate)
-    q_d_ddot = mat_vec(jac_d, reference.accel) + mat_vec(desired.jacobian_rate, reference.rate)
+    jac_rate = desired.jacobian_rate
+    rate, accel = reference.rate, reference.accel
+    motion = np.empty((2, 3))
+    q_d_dot = motion[0]
+    q_d_ddot = motion[1]
+    for leg in range(3):
+        q_d_dot[leg] = jac_d[leg, 0] * rate[0] + jac_d[leg, 1] * rate[1] + jac_d[leg, 2] * rate[2]
+        q_d_ddot[leg] = (
+            jac_d[leg, 0] * accel[0]
+            + jac_d[leg, 1] * accel[1]
+            + jac_d[leg, 2] * accel[2]
+            + jac_rate[leg, 0] * rate[0]
+            + jac_rate[leg, 1] * rate[1]
+            + jac_rate[leg, 2] * rate[2]
+        )
     return True, q_d_dot, q_d_ddot
 
 
@@ -107,16 +120,29 @@ def printed_as_law(params, state, reference, motion):
     tracking, tracking_rate, eps = motion.tracking, motion.tracking_rate, motion.synchronization
     q_d_dot, q_d_ddot = motion.q_d_dot, motion.q_d_ddot
     jac, jac_rate = motion.jacobian, motion.jacobian_rate
-    coupled = tracking + gamma * eps  # e* (eq. 10)
-    ref_rate = q_d_dot - gamma * tracking_rate - lam * coupled  # u (eq. 11)
     accel = q_d_ddot
     if params.sync.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE:
         accel = filtered_acceleration(params, state, motion.q_dot)
-    sync_rate = params.sync.K_C * (
-        accel - mat_vec(jac_rate, reference.rate) - mat_vec(jac, reference.accel)
-    )
-    coupled_rate = tracking_rate + gamma * sync_rate
-    ref_accel = q_d_ddot - gamma * (accel - q_d_ddot) - lam * coupled_rate
+    rate, pose_accel = reference.rate, reference.accel
+    sync_gain = params.sync.K_C
+    out = np.empty((3, 3))  # one allocation for the three results
+    coupled, ref_rate, ref_accel = out[0], out[1], out[2]
+    for leg in range(3):
+        coupled[leg] = tracking[leg] + gamma[leg] * eps[leg]  # e* (eq. 10)
+        ref_rate[leg] = q_d_dot[leg] - gamma[leg] * tracking_rate[leg] - lam[leg] * coupled[leg]
+        along = (
+            jac_rate[leg, 0] * rate[0]
+            + jac_rate[leg, 1] * rate[1]
+            + jac_rate[leg, 2] * rate[2]
+            + jac[leg, 0] * pose_accel[0]
+            + jac[leg, 1] * pose_accel[1]
+            + jac[leg, 2] * pose_accel[2]
+        )
+        sync_rate = sync_gain[leg] * (accel[leg] - along)
+        coupled_rate = tracking_rate[leg] + gamma[leg] * sync_rate
+        ref_accel[leg] = (
+            q_d_ddot[leg] - gamma[leg] * (accel[leg] - q_d_ddot[leg]) - lam[leg] * coupled_rate
+        )
     return coupled, ref_rate, ref_accel
 
 

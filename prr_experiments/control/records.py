@@ -118,6 +118,14 @@ class EstimatorState(NamedTuple):
     previous_transpose: np.ndarray  # Y_T at the previous sample
     previous_friction: np.ndarray  # Y_v at the previous sample
     filtered_force: np.ndarray  # (3,) F[F_a]
+    # Work arrays each update refills (so that it allocates none): this sample's (3, n)
+    # regressors Y_H, Y_T, Y_v and W, and the (n, 3) and (n, n) products of the gain update.
+    momentum: np.ndarray
+    transpose: np.ndarray
+    friction: np.ndarray
+    prediction: np.ndarray
+    gain_regressor: np.ndarray  # P W^T (n, 3)
+    correction: np.ndarray  # (n, n)
 
 
 class ControllerState(NamedTuple):
@@ -134,6 +142,7 @@ class ControllerState(NamedTuple):
     # terms at the reference (X_d, X_d_dot) and at the measured (X_hat, X_hat_dot).
     desired_terms: StateTerms
     measured_terms: StateTerms
+    regressor: np.ndarray  # (3, n) this sample's Y(q, q_dot, u, u_dot)
 
 
 class ReferenceSample(NamedTuple):

@@ -25,7 +25,6 @@ from prr_experiments.robot.dynamics import (
     regressor_into,
 )
 from prr_experiments.robot.geometry import N_PARAMETERS
-from prr_experiments.robot.linalg import mat_vec
 
 
 @jit(inline=True)
@@ -79,44 +78,57 @@ def controller_step(params, state, reference, q, q_dot, signals):
         return ControlStatus.SINGULAR
 
     q_d = desired.q
-    tracking = q - q_d
-    tracking_rate = q_dot - q_d_dot
-    # eps = K_C (e_dot + J_P (J_P^-1 - J_Pd^-1) q_d_dot) = K_C (q_dot - J_P(q) X_d_dot)  (eq. 8)
-    synchronization = params.sync.K_C * (q_dot - mat_vec(jac, reference.rate))
+    # The sample's joint-space errors go straight into its signals (views of the run's log).
+    tracking = signals.tracking_error
+    tracking_rate = np.empty(3)
+    synchronization = signals.synchronization_error
+    sync_gain = params.sync.K_C
+    rate = reference.rate
+    for leg in range(3):
+        signals.q_desired[leg] = q_d[leg]
+        signals.q_dot_desired[leg] = q_d_dot[leg]
+        tracking[leg] = q[leg] - q_d[leg]
+        tracking_rate[leg] = q_dot[leg] - q_d_dot[leg]
+        # eps = K_C (e_dot + J_P (J_P^-1 - J_Pd^-1) q_d_dot) = K_C (q_dot - J_P(q) X_d_dot)
+        # (eq. 8)
+        along = jac[leg, 0] * rate[0] + jac[leg, 1] * rate[1] + jac[leg, 2] * rate[2]
+        synchronization[leg] = sync_gain[leg] * (q_dot[leg] - along)
+        signals.pose_estimate[leg] = state.pose_estimate[leg]
+        signals.prediction_error[leg] = 0.0
     motion = JointMotion(
         q_dot, q_d_dot, q_d_ddot, tracking, tracking_rate, synchronization, jac,
         measured.jacobian_rate,
     )  # fmt: skip
-    coupled = tracking.copy()
-    sliding = np.zeros(3)
-    regressor = np.zeros((3, params.theta_nominal.shape[0]))
+    sliding = signals.sliding_variable
+    regressor = state.regressor
     if params.law == ControlLaw.PD:
         force = pd_law(params, reference, desired, tracking, tracking_rate)
+        for leg in range(3):
+            signals.coupled_error[leg] = tracking[leg]
+            sliding[leg] = 0.0
     else:
         if params.law == ControlLaw.AS_LYAPUNOV:
             coupled, ref_rate, ref_accel = lyapunov_as_law(params, state, reference, motion)
         else:
             coupled, ref_rate, ref_accel = printed_as_law(params, state, reference, motion)
-        sliding = q_dot - ref_rate  # r (eq. 12, first line)
+        for leg in range(3):
+            sliding[leg] = q_dot[leg] - ref_rate[leg]  # r (eq. 12, first line)
+            signals.coupled_error[leg] = coupled[leg]
         regressor_into(measured, ref_rate, ref_accel, regressor)
         if regressor.shape[1] > N_PARAMETERS:
             # Friction at the reference velocity u, as the inertial part (Slotine and Li).
             friction_regressor_into(ref_rate, params.estimator.coulomb_velocity, regressor)
-        force = (
-            mat_vec(regressor, state.estimator.theta_hat)
-            - params.sync.K_r * sliding
-            - params.sync.K_e * coupled
-        )  # eq. 15
+        theta_hat = state.estimator.theta_hat
+        force = np.empty(3)
+        for leg in range(3):
+            model = 0.0
+            for c in range(theta_hat.shape[0]):
+                model += regressor[leg, c] * theta_hat[c]
+            # eq. 15
+            force[leg] = (
+                model - params.sync.K_r[leg] * sliding[leg] - params.sync.K_e[leg] * coupled[leg]
+            )
     saturate(params, force, signals)
-    for leg in range(3):
-        signals.q_desired[leg] = q_d[leg]
-        signals.q_dot_desired[leg] = q_d_dot[leg]
-        signals.tracking_error[leg] = tracking[leg]
-        signals.synchronization_error[leg] = synchronization[leg]
-        signals.coupled_error[leg] = coupled[leg]
-        signals.sliding_variable[leg] = sliding[leg]
-        signals.pose_estimate[leg] = state.pose_estimate[leg]
-        signals.prediction_error[leg] = 0.0
     if params.law != ControlLaw.PD and params.estimator.mode != EstimatorMode.NONE:
         prediction_error = update_estimate(
             params.estimator,

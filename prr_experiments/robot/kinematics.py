@@ -272,11 +272,13 @@ def forward_kinematics_into(geometry, q, guess, pose_out, tolerance, max_iterati
     iterations : int
         Newton steps taken.
     """
-    q_trial = np.empty(3)
-    residual = np.empty(3)
-    jac = np.empty((3, 3))
-    jac_inv = np.empty((3, 3))
-    trial = np.empty(3)
+    # One allocation for every work array (views of it cost nothing): this runs every sample.
+    work = np.empty((9, 3))
+    jac = work[0:3]
+    jac_inv = work[3:6]
+    q_trial = work[6]
+    residual = work[7]
+    trial = work[8]
     for k in range(3):
         pose_out[k] = guess[k]
     status, _ = inverse_kinematics_into(geometry, pose_out, q_trial)

@@ -128,7 +128,9 @@ def test_gain_matrix_update_is_the_exact_inverse_update():
     prediction = rng.normal(size=(3, 6))
     forgetting, dt = 0.7, 1e-3
     updated = gain.copy()
-    estimation.update_gain_matrix(updated, prediction, forgetting, dt)
+    estimation.update_gain_matrix(
+        updated, prediction, forgetting, dt, np.empty((6, 3)), np.empty((6, 6))
+    )
     expected_inverse = (1 - forgetting * dt) * np.linalg.inv(gain) + dt * prediction.T @ prediction
     np.testing.assert_allclose(np.linalg.inv(updated), expected_inverse, rtol=1e-9)
     np.testing.assert_allclose(updated, updated.T, atol=0)
