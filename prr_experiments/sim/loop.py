@@ -47,15 +47,17 @@ def plant_status(plant, plant_state):
     )
     if speed > plant.limits.divergence_speed:
         return RunStatus.DIVERGED, PlantDetail.TOO_FAST, -1
-    q = np.empty(3)
+    # One allocation for the work arrays (this runs every sample).
+    work = np.empty((5, 3))
+    q = work[0]
     status, leg = inverse_kinematics_into(geometry, plant_state[:3], q)
     if status != STATUS_OK:
         return RunStatus.LEFT_WORKSPACE, PlantDetail.UNREACHABLE, leg
     for leg in range(3):
         if q[leg] < geometry.stroke_limits[leg, 0] or q[leg] > geometry.stroke_limits[leg, 1]:
             return RunStatus.LEFT_WORKSPACE, PlantDetail.STROKE, leg
-    rows = np.empty((3, 3))
-    deltas = np.empty(3)
+    rows = work[1:4]
+    deltas = work[4]
     leg_terms_into(geometry, plant_state[:3], q, rows, deltas)
     for leg in range(3):
         if abs(deltas[leg]) / geometry.link_length < plant.limits.guide_threshold:
