@@ -206,7 +206,7 @@ BOOTSTRAP_RESAMPLES = 2000
 BOOTSTRAP_SEED = 0
 
 
-def _interval(statistic, samples: tuple[np.ndarray, ...]) -> tuple[float, float]:
+def paired_interval(statistic, samples: tuple[np.ndarray, ...]) -> tuple[float, float]:
     """95 % percentile bootstrap interval of ``statistic`` over paired ``samples`` (NaN with
     fewer than two pairs; the point itself when every resample gives it)."""
     from scipy.stats import bootstrap
@@ -273,7 +273,7 @@ def matched_summary(pairs: pd.DataFrame, by: str | None = None) -> pd.DataFrame:
             }
             for name, (samples, statistic) in statistics.items():
                 row[name] = float(statistic(*samples))
-                row[f"{name} low"], row[f"{name} high"] = _interval(statistic, samples)
+                row[f"{name} low"], row[f"{name} high"] = paired_interval(statistic, samples)
             rows.append(row)
     return pd.DataFrame(rows)
 

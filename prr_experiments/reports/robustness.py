@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from prr_experiments.io import write_atomic, write_figure, write_parquet
-from prr_experiments.reports.analysis import surviving_fraction
+from prr_experiments.reports.analysis import paired_interval, surviving_fraction
 from prr_experiments.reports.forest import plot_forest
 from prr_experiments.reports.load import collect
 from prr_experiments.reports.render import (
@@ -34,8 +34,6 @@ from prr_experiments.reports.render import (
 )
 from prr_experiments.reports.replicates import replicate_rows
 from prr_experiments.reports.statistics import (
-    RESAMPLES,
-    SEED,
     pair_replicates,
     ratio_summary,
 )
@@ -271,8 +269,6 @@ def surviving_table(results: dict, order: list[str], metric: str = HEADLINE) -> 
     matching, ``(1 - median r_matched) / (1 - median r_adaptive)``, with a 95 % paired bootstrap
     interval (each replicate's two ratios share its A-S run, so they are resampled together).
     Undefined where the interval of ``r_adaptive`` includes 1: no benefit to attribute."""
-    from scipy.stats import bootstrap
-
     rows = []
     by_arm: dict[str, dict] = {}
     for comparison, result in results.items():
@@ -295,20 +291,8 @@ def surviving_table(results: dict, order: list[str], metric: str = HEADLINE) -> 
             point = surviving_fraction(r_ad.to_numpy(), r_m.to_numpy())
             low = high = np.nan
             stats = summary.loc[condition]
-            benefit = stats["differs"] and stats["ci_high"] < 1.0
-            if benefit and np.ptp(r_ad) + np.ptp(r_m) > 0:
-                interval = bootstrap(
-                    (r_ad.to_numpy(), r_m.to_numpy()),
-                    surviving_fraction,
-                    paired=True,
-                    vectorized=False,
-                    n_resamples=min(RESAMPLES, 2000),
-                    method="percentile",
-                    random_state=SEED,
-                ).confidence_interval
-                low, high = interval.low, interval.high
-            elif benefit:
-                low = high = point
+            if stats["differs"] and stats["ci_high"] < 1.0:
+                low, high = paired_interval(surviving_fraction, (r_ad.to_numpy(), r_m.to_numpy()))
             else:
                 point = np.nan
             rows.append(row | {"surviving": point, "low": low, "high": high})
