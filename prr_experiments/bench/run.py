@@ -45,6 +45,7 @@ from prr_experiments.bench.sweeps import (
     bench_job_overhead,
     bench_study,
 )
+from prr_experiments.bench.timing import best_time
 from prr_experiments.control import as_controller
 from prr_experiments.control.records import ReferenceSample, new_signals
 from prr_experiments.control.step import controller_step
@@ -91,16 +92,6 @@ def _repeat_controller(count, params, state, references, q, q_dot, signals):
     return signals.torque[0]
 
 
-def _best(function, repeat=5):
-    """Smallest wall time of ``repeat`` calls (s): the least disturbed measurement."""
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
-
 def _paper_setup():
     robot = PRRRobot.default()
     trajectory = tr.paper()
@@ -124,11 +115,12 @@ def bench_plant(robot) -> dict:
     args = (plant, theta, padded, force, force, 0.0, 0, new_plant_work(), np.empty(STATE_SIZE))
     _repeat_plant(10, *args)
     count = 200_000
-    compiled = _best(lambda: _repeat_plant(count, *args)) / count
-    python_call = _best(lambda: [rates_at_into(*args) for _ in range(20_000)]) / 20_000
+    compiled = best_time(lambda: _repeat_plant(count, *args)) / count
+    python_call = best_time(lambda: [rates_at_into(*args) for _ in range(20_000)]) / 20_000
     model = NumpyModel(robot)
     reference = (
-        _best(lambda: [model.plant_derivative(theta, state, force) for _ in range(2_000)]) / 2_000
+        best_time(lambda: [model.plant_derivative(theta, state, force) for _ in range(2_000)])
+        / 2_000
     )
     return {
         "plant_derivative_us": compiled * 1e6,
@@ -167,14 +159,14 @@ def bench_controller(robot, trajectory, controller_factory) -> dict:
             references.shape[0], controller.params, state, records, q, q_dot, signals
         )
 
-    compiled = _best(compiled_run) / references.shape[0]
+    compiled = best_time(compiled_run) / references.shape[0]
 
     def numpy_run():
         replay = NumpyController(robot, controller.params, references[0, :3])
         for k in range(references.shape[0]):
             replay.step(references[k], q[k], q_dot[k])
 
-    reference = _best(numpy_run, repeat=3) / references.shape[0]
+    reference = best_time(numpy_run, repeat=3) / references.shape[0]
     return {"controller_step_us": compiled * 1e6, "controller_step_numpy_us": reference * 1e6}
 
 
@@ -260,15 +252,15 @@ def bench_mujoco_step(robot, trajectory, controller_factory) -> dict:
 
 def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
     simulate(robot, controller_factory(), trajectory)
-    steady = _best(lambda: simulate(robot, controller_factory(), trajectory), repeat=10)
+    steady = best_time(lambda: simulate(robot, controller_factory(), trajectory), repeat=10)
     controller = controller_factory()
     theta = robot.theta
-    reference = _best(
+    reference = best_time(
         lambda: numpy_closed_loop(robot, controller.params, theta, references, 1), repeat=2
     )
     noisy, effects = _every_effect()
     simulate(robot, controller_factory(), trajectory, noisy, effects=effects)
-    with_effects = _best(
+    with_effects = best_time(
         lambda: simulate(robot, controller_factory(), trajectory, noisy, effects=effects), repeat=10
     )
     out = {
@@ -285,7 +277,7 @@ def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
         return out
     mujoco_settings = SimSettings(plant="mujoco")
     simulate(robot, controller_factory(), trajectory, mujoco_settings)
-    mujoco_run = _best(
+    mujoco_run = best_time(
         lambda: simulate(robot, controller_factory(), trajectory, mujoco_settings), repeat=5
     )
     out["paper_run_mujoco_ms"] = mujoco_run * 1e3

@@ -26,6 +26,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from prr_experiments.bench.timing import best_time
+
 #: The study grid: the held-out robustness grid (conf/experiment/robustness.yaml: 24
 #: conditions x 8 arms x 20 replicates).
 STUDY = ["experiment=robustness"]
@@ -88,7 +90,7 @@ def bench_job_overhead(compose_ms: float, jobs: int = 21) -> dict:
     per_job = (many - one) / (jobs - 1)
     setup = build_experiment(load_config(["output.figures=false"])).setup
     execute(setup)
-    simulation = min(_timed(lambda: execute(setup)) for _ in range(5))
+    simulation = best_time(lambda: execute(setup))
     overhead = per_job * 1e3 - compose_ms - simulation * 1e3
     return {
         "sweep_job_ms": per_job * 1e3,
@@ -98,12 +100,6 @@ def bench_job_overhead(compose_ms: float, jobs: int = 21) -> dict:
         # (Sweeper.validate_batch_is_legal), a second compose per job that is Hydra's own.
         "sweep_job_overhead_beyond_hydra_ms": overhead - compose_ms,
     }
-
-
-def _timed(function) -> float:
-    start = time.perf_counter()
-    function()
-    return time.perf_counter() - start
 
 
 def bench_study(
