@@ -27,9 +27,9 @@ from prr_experiments.robot.kinematics import (
     STATUS_GUIDE_SINGULAR,
     STATUS_OK,
     STATUS_UNREACHABLE,
-    _joint_offset,
     inverse3_into,
     inverse_kinematics_into,
+    leg_slider_position,
     velocity_maps_into,
 )
 from prr_experiments.robot.linalg import mat_mat, mat_vec
@@ -95,8 +95,7 @@ def mass_and_bias_into(geometry, theta, pose, pose_rate, jac_out, mass_out, bias
     Returns a kinematics status (``STATUS_OK``, ``STATUS_UNREACHABLE`` or
     ``STATUS_GUIDE_SINGULAR``).
     """
-    points, directions = geometry.guide_points, geometry.guide_directions
-    joints = geometry.platform_joints
+    directions = geometry.guide_directions
     link_length = geometry.link_length
     inv_length_sq = 1.0 / (link_length * link_length)
     platform_mass, platform_inertia = theta[0], theta[1]
@@ -114,17 +113,11 @@ def mass_and_bias_into(geometry, theta, pose, pose_rate, jac_out, mass_out, bias
     n1 = 0.0
     n2 = 0.0
     for leg in range(3):
-        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
+        reachable, rho, cx, cy, wx, wy = leg_slider_position(geometry, leg, pose, cos_phi, sin_phi)
+        if not reachable:
+            return STATUS_UNREACHABLE
         ux = directions[leg, 0]
         uy = directions[leg, 1]
-        wx = pose[0] + cx - points[leg, 0]
-        wy = pose[1] + cy - points[leg, 1]
-        along = wx * ux + wy * uy
-        across = -wx * uy + wy * ux
-        radicand = link_length * link_length - across * across
-        if not radicand >= 0.0:
-            return STATUS_UNREACHABLE
-        rho = along + geometry.branches[leg] * math.sqrt(radicand)
         ecx = -cy
         ecy = cx
         dx = wx - rho * ux

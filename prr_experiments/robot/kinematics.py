@@ -58,25 +58,33 @@ def inverse_kinematics_into(geometry, pose, q_out):
     leg : int
         The first leg that cannot reach the pose, -1 if none.
     """
-    link_length = geometry.link_length
-    # Record fields read once per call, not once per leg.
-    points, directions = geometry.guide_points, geometry.guide_directions
-    joints = geometry.platform_joints
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     for leg in range(3):
-        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
-        ux = directions[leg, 0]
-        uy = directions[leg, 1]
-        wx = pose[0] + cx - points[leg, 0]
-        wy = pose[1] + cy - points[leg, 1]
-        along = wx * ux + wy * uy
-        across = -wx * uy + wy * ux
-        radicand = link_length * link_length - across * across
-        if not radicand >= 0.0:
+        reachable, rho, _, _, _, _ = leg_slider_position(geometry, leg, pose, cos_phi, sin_phi)
+        if not reachable:
             return STATUS_UNREACHABLE, leg
-        q_out[leg] = along + geometry.branches[leg] * math.sqrt(radicand)
+        q_out[leg] = rho
     return STATUS_OK, -1
+
+
+@jit(inline=True)
+def leg_slider_position(geometry, leg, pose, cos_phi, sin_phi):
+    """Slider position of one leg at ``pose`` (``cos_phi``, ``sin_phi`` of its angle):
+    ``(reachable, rho, cx, cy, wx, wy)`` with ``c`` the platform joint's offset from the mass
+    centre in the fixed frame and ``w = X + c - g`` the joint relative to the guide's point
+    (m); ``rho`` is NaN when the link cannot reach the guide."""
+    cx, cy = _joint_offset(geometry.platform_joints, leg, cos_phi, sin_phi)
+    ux = geometry.guide_directions[leg, 0]
+    uy = geometry.guide_directions[leg, 1]
+    wx = pose[0] + cx - geometry.guide_points[leg, 0]
+    wy = pose[1] + cy - geometry.guide_points[leg, 1]
+    along = wx * ux + wy * uy
+    across = -wx * uy + wy * ux
+    radicand = geometry.link_length * geometry.link_length - across * across
+    if not radicand >= 0.0:
+        return False, math.nan, cx, cy, wx, wy
+    return True, along + geometry.branches[leg] * math.sqrt(radicand), cx, cy, wx, wy
 
 
 @jit(inline=True)
