@@ -46,14 +46,17 @@ from numba import njit  # noqa: E402
 numba.config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
 
 
-def jit(function=None, *, inline: bool = False):
+def jit(function=None, *, inline: bool = False, parallel: bool = False):
     """Compile ``function`` in nopython mode with the project's settings.
 
-    ``inline=True`` inlines it into its callers at numba's level (``inline="always"``).
+    ``inline=True`` inlines it into its callers at numba's level (``inline="always"``);
+    ``parallel=True`` runs its ``numba.prange`` loops on numba's threads.
     """
     options = {"cache": True, "error_model": "numpy"}
     if inline:
         options["inline"] = "always"
+    if parallel:
+        options["parallel"] = True
     if function is None:
         return lambda wrapped: njit(**options)(wrapped)
     return njit(**options)(function)

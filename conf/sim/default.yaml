@@ -7,7 +7,9 @@
 # trajectory end + settle_time), torque_limit (N*m; null: none), divergence_speed (m/s),
 # plant model | mujoco, initial_offset (m, m, rad: the plant starts at rest off the
 # reference), sensor: position_noise (m), velocity_noise (m/s), encoder_counts (per
-# revolution; 0: none), velocity exact | difference, seed.
+# revolution; 0: none), velocity exact | difference, seed. replicates: runs of the same setup
+# with seeds s .. s+N-1; threads: how many of them run at once on numba's threads (keep 1 under
+# the joblib or SLURM launchers, which already run one job per core).
 defaults:
   - /schema/sim/sim@_here_
   - _self_

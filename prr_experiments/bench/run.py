@@ -58,7 +58,7 @@ from prr_experiments.sim.effects import (
     PlantEffects,
 )
 from prr_experiments.sim.loop import run_closed_loop
-from prr_experiments.sim.plant import STATE_SIZE, new_plant_work, rates_at_into
+from prr_experiments.sim.plant import STATE_SIZE, new_plant_work, rates_at_into, rk4_period_into
 from prr_experiments.sim.records import PayloadSchedule, References, new_run_log
 from prr_experiments.sim.setup import plant_model, prepare_run, reference_samples, sample_times
 
@@ -80,6 +80,15 @@ def _repeat_plant(count, plant, theta, state, start, target, offset, k, work, ou
     for _ in range(count):
         rates_at_into(plant, theta, state, start, target, offset, k, work, out)
     return out[3]
+
+
+@jit
+def _repeat_rk4_period(count, plant, theta, initial, start, target, period, work, state):
+    for _ in range(count):
+        for j in range(STATE_SIZE):
+            state[j] = initial[j]
+        rk4_period_into(plant, theta, 0, start, target, state, period, 1, work)
+    return state[3]
 
 
 @jit
@@ -117,6 +126,12 @@ def bench_plant(robot) -> dict:
     count = 200_000
     compiled = best_time(lambda: _repeat_plant(count, *args)) / count
     python_call = best_time(lambda: [rates_at_into(*args) for _ in range(20_000)]) / 20_000
+    # What the integrator pays per evaluation: one RK4 period (one step, four evaluations and
+    # the stage updates) over four, from the same state each time.
+    rk4_args = (plant, theta, padded, force, force, 1e-4, new_plant_work(), np.empty(STATE_SIZE))
+    _repeat_rk4_period(10, *rk4_args)
+    periods = 50_000
+    in_rk4 = best_time(lambda: _repeat_rk4_period(periods, *rk4_args)) / periods / 4
     model = NumpyModel(robot)
     reference = (
         best_time(lambda: [model.plant_derivative(theta, state, force) for _ in range(2_000)])
@@ -124,6 +139,7 @@ def bench_plant(robot) -> dict:
     )
     return {
         "plant_derivative_us": compiled * 1e6,
+        "plant_derivative_in_rk4_us": in_rk4 * 1e6,
         "plant_derivative_python_call_us": python_call * 1e6,
         "plant_derivative_numpy_us": reference * 1e6,
     }
@@ -219,6 +235,33 @@ def bench_control_period(robot, trajectory, controller_factory) -> dict:
         "control_period_effects_us": _loop_only(real) / real.times.size * 1e6,
         "control_period_effects_substeps": real.substeps,
     }
+
+
+#: One job of the held-out robustness grid (20 replicates, measurement noise, 5 N*m limit).
+REPLICATE_JOB = ["experiment=robustness", "condition=circle_step_leg2", "arm=as_paper"]
+
+
+def bench_replicates(cores: int) -> dict:
+    """The replicates of one study job in the compiled core: one after another
+    (``run_replicates``) against spread over ``cores`` threads (``run_replicates_parallel``,
+    ``sim.threads``), including each replicate's result assembly."""
+    import dataclasses
+
+    from prr_experiments.experiment import build_experiment, load_config
+    from prr_experiments.sim.simulate import execute_replicates
+
+    setup = build_experiment(load_config(REPLICATE_JOB)).setup
+    out = {"replicates_job": " ".join(REPLICATE_JOB), "replicates": len(setup.replicates)}
+    for label, threads in (("serial", 1), ("parallel", cores)):
+        settings = dataclasses.replace(setup.settings, threads=threads)
+        threaded = dataclasses.replace(setup, settings=settings)
+        execute_replicates(threaded)
+        out[f"replicates_{label}_s"] = best_time(
+            lambda job=threaded: execute_replicates(job), repeat=3
+        )
+    out["replicates_threads"] = cores
+    out["replicates_parallel_speedup"] = out["replicates_serial_s"] / out["replicates_parallel_s"]
+    return out
 
 
 def bench_mujoco_step(robot, trajectory, controller_factory) -> dict:
@@ -372,6 +415,10 @@ def report(numbers: dict) -> str:
     for label, ours, reference in rows:
         ratio = numbers[reference] / numbers[ours]
         lines.append(f"{label:34s}{numbers[ours]:12.3f}{numbers[reference]:12.1f}{ratio:9.0f}x")
+    lines.append(
+        f"{'  per evaluation inside RK4 (us)':34s}{numbers['plant_derivative_in_rk4_us']:12.3f}"
+        "   (one RK4 period / 4: with the step's own work)"
+    )
     python_call = numbers["plant_derivative_python_call_us"]
     lines.append(f"{'  one plant call from Python (us)':34s}{python_call:12.3f}")
     lines.append(f"{'  paper run / real time':34s}{numbers['paper_run_ms'] / 30.0:12.3f}")
@@ -385,6 +432,13 @@ def report(numbers: dict) -> str:
         f"   ({numbers['control_period_effects_substeps']} RK4 steps: LuGre, noise disturbance,"
         " lag, delay, gain errors, torque and sensor noise)"
     )
+    if "replicates_serial_s" in numbers:
+        lines.append(
+            f"{'one study job, replicates (s)':34s}{numbers['replicates_serial_s']:12.3f}"
+            f"   ({numbers['replicates']} one after another; on {numbers['replicates_threads']}"
+            f" threads {numbers['replicates_parallel_s']:.3f} s,"
+            f" {numbers['replicates_parallel_speedup']:.2f}x)"
+        )
     if "mujoco_step_us" in numbers:
         lines.append(
             f"{'MuJoCo mj_step alone (us)':34s}{numbers['mujoco_step_us']:12.2f}"
@@ -445,6 +499,13 @@ def main(argv: list[str] | None = None) -> None:
         help="also time the study grid (the held-out robustness grid) through joblib",
     )
     parser.add_argument(
+        "--study-launcher",
+        choices=("joblib", "threads"),
+        default="joblib",
+        help="with --study: joblib, one job per core (sim.threads=1), or threads, Hydra's "
+        "basic launcher running one job at a time with its replicates on every core",
+    )
+    parser.add_argument(
         "--study-dir",
         type=Path,
         help="with --study: keep the study's sweep here (default: a temporary directory)",
@@ -464,6 +525,7 @@ def main(argv: list[str] | None = None) -> None:
     numbers.update(bench_controller(robot, trajectory, controller_factory))
     numbers.update(bench_control_period(robot, trajectory, controller_factory))
     numbers.update(bench_mujoco_step(robot, trajectory, controller_factory))
+    numbers.update(bench_replicates(os.cpu_count() or 1))
     numbers.update(bench_paper_run(robot, trajectory, references, controller_factory))
     numbers.update(bench_compose())
     if not args.no_first_run:
@@ -472,7 +534,11 @@ def main(argv: list[str] | None = None) -> None:
         numbers.update(bench_job_overhead(numbers["hydra_compose_ms"]))
         numbers.update(bench_sweep(args.sweep_runs, numbers["paper_run_numpy_ms"]))
     if args.study:
-        numbers.update(bench_study(numbers["control_period_effects_us"], STUDY, args.study_dir))
+        numbers.update(
+            bench_study(
+                numbers["control_period_effects_us"], STUDY, args.study_dir, args.study_launcher
+            )
+        )
     print(report(numbers))
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(numbers, indent=2) + "\n")

@@ -10,7 +10,8 @@ and the wall time and efficiency of a whole study on this machine's cores.
   validate the batch, ``Sweeper.validate_batch_is_legal``), the ``.hydra`` files, logging, our
   setup, parquet, metrics and callbacks; ``sweep_job_overhead_beyond_hydra_ms`` subtracts that
   second composition too.
-* the study: a ``prr-run --multirun`` grid through the joblib launcher on every core, its
+* the study: a ``prr-run --multirun`` grid on every core (the joblib launcher, one job per
+  core; or one job at a time with its replicates on numba's threads, ``sim.threads``), its
   simulated control periods (samples x replicates of every run, from ``metrics.json``) per
   wall second, and that rate over the ideal ``cores / control_period_effects`` (the cores
   doing nothing but control periods with every effect on).
@@ -106,20 +107,29 @@ def bench_study(
     control_period_effects_us: float,
     overrides: list[str] | None = None,
     keep: Path | None = None,
+    launcher: str = "joblib",
 ) -> dict:
-    """Wall time and efficiency of a study grid through joblib on every core; ``keep``: the
-    sweep directory to leave the study in (else a temporary one)."""
+    """Wall time and efficiency of a study grid on every core; ``keep``: the sweep directory
+    to leave the study in (else a temporary one). ``launcher``: ``joblib`` runs one job per
+    core, each replicate after the other; ``threads`` runs one job at a time (Hydra's basic
+    launcher) with its replicates spread over the cores (``sim.threads``)."""
     cores = os.cpu_count() or 1
     overrides = STUDY if overrides is None else overrides
-    launcher = ["hydra/launcher=joblib", f"hydra.launcher.n_jobs={cores}"]
+    if launcher == "joblib":
+        arguments = ["hydra/launcher=joblib", f"hydra.launcher.n_jobs={cores}"]
+    elif launcher == "threads":
+        arguments = [f"sim.threads={cores}"]
+    else:
+        raise ValueError(f"launcher = {launcher!r} is not allowed; allowed: joblib, threads")
     with tempfile.TemporaryDirectory() as root:
         folder = Path(keep).resolve() if keep is not None else Path(root, "study")
         folder.parent.mkdir(parents=True, exist_ok=True)
-        wall = _multirun(overrides, folder, launcher)
+        wall = _multirun(overrides, folder, arguments)
         runs, completed, simulations, periods = _simulated_periods(folder)
     ideal = cores / (control_period_effects_us * 1e-6)
     return {
         "study_grid": " ".join(overrides),
+        "study_launcher": launcher,
         "study_runs": runs,
         "study_completed": completed,
         "study_simulations": simulations,

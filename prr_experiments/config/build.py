@@ -46,7 +46,7 @@ from prr_experiments.sim.effects import (
     FrictionSettings,
     PlantEffects,
 )
-from prr_experiments.sim.settings import INTEGRATORS, PLANTS, VELOCITY_SOURCES
+from prr_experiments.sim.settings import INTEGRATORS, MAX_THREADS, PLANTS, VELOCITY_SOURCES
 
 __all__ = [
     "ConfigError",
@@ -312,6 +312,7 @@ def build_sim(cfg: DictConfig) -> SimSettings:
             ),
             sensor=sensor_settings,
             replicates=integer("sim.replicates", cfg.replicates, 1, 10_000),
+            threads=integer("sim.threads", cfg.threads, 1, MAX_THREADS),
         )
     except ValueError as error:
         raise _qualified("sim", error) from error

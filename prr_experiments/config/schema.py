@@ -439,6 +439,7 @@ class SimConfig:
     plant: str = _SIM["plant"]  # model (ours) | mujoco (optional extra)
     initial_offset: list[float] = _list(_SIM["initial_offset"])  # m, m, rad
     replicates: int = _SIM["replicates"]  # runs with seeds s .. s+N-1 of every random effect
+    threads: int = _SIM["threads"]  # threads running the replicates at once; 1 under joblib/SLURM
     rtol: float = _SIM["rtol"]  # integrator scipy only
     atol: float = _SIM["atol"]  # integrator scipy only
     sensor: SensorConfig = field(default_factory=SensorConfig)

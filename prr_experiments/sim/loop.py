@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
 from prr_experiments._jit import jit
 from prr_experiments.control.records import ControlSignals, ControlStatus, ReferenceSample
@@ -242,28 +243,50 @@ def run_closed_loop(plant, sensor, params, state, references, initial_state, sub
     return LoopOutcome(RunStatus.COMPLETED, n, PlantDetail.NONE, ControlStatus.OK, -1)
 
 
+@jit(inline=True)
+def _replicate_into(outcomes, r, plants, sensors, params, states, references, initial_state,
+                    substeps, logs):  # fmt: skip
+    """Run replicate ``r`` (:func:`run_closed_loop`) and write its outcome into row ``r``."""
+    outcome = run_closed_loop(
+        plants[r], sensors[r], params[r], states[r], references, initial_state, substeps, logs[r]
+    )
+    outcomes[r, 0] = outcome.status
+    outcomes[r, 1] = outcome.samples
+    outcomes[r, 2] = outcome.plant_detail
+    outcomes[r, 3] = outcome.control_status
+    outcomes[r, 4] = outcome.leg
+
+
 @jit
 def run_replicates(plants, sensors, params, states, references, initial_state, substeps, logs):
     """:func:`run_closed_loop` for every replicate (typed lists of their records, one log
-    each), in one compiled call; returns the outcomes as rows of an (R, 5) int array."""
+    each), one after another in one compiled call; returns the outcomes as rows of an (R, 5)
+    int array."""
     count = len(plants)
     outcomes = np.empty((count, 5), dtype=np.int64)
     for r in range(count):
-        outcome = run_closed_loop(
-            plants[r],
-            sensors[r],
-            params[r],
-            states[r],
-            references,
-            initial_state,
-            substeps,
-            logs[r],
-        )
-        outcomes[r, 0] = outcome.status
-        outcomes[r, 1] = outcome.samples
-        outcomes[r, 2] = outcome.plant_detail
-        outcomes[r, 3] = outcome.control_status
-        outcomes[r, 4] = outcome.leg
+        _replicate_into(
+            outcomes, r, plants, sensors, params, states, references, initial_state, substeps,
+            logs,
+        )  # fmt: skip
+    return outcomes
+
+
+@jit(parallel=True)
+def run_replicates_parallel(
+    plants, sensors, params, states, references, initial_state, substeps, logs
+):
+    """:func:`run_replicates` with the replicates spread over numba's threads
+    (``numba.prange``; ``numba.set_num_threads`` sets how many). Each replicate has its own
+    state, log and outcome row, so the results equal the serial loop's bit for bit."""
+    count = len(plants)
+    outcomes = np.empty((count, 5), dtype=np.int64)
+    for r in prange(count):
+        # prange's index is unsigned; typed lists take a signed one.
+        _replicate_into(
+            outcomes, np.int64(r), plants, sensors, params, states, references, initial_state,
+            substeps, logs,
+        )  # fmt: skip
     return outcomes
 
 

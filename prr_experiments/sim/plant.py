@@ -93,39 +93,46 @@ def rates_at_into(plant, theta, state, start, target, offset, k, work, out):
     ``F_net = F_motor - F_friction + F_disturbance`` on each slider and ``w`` the platform
     wrench. ``work`` (:func:`new_plant_work`) holds the intermediate arrays. Returns a
     kinematics status (``STATUS_OK`` on success)."""
-    status = mass_and_bias_into(
-        plant.geometry, theta, state, state[3:6], work.jacobian, work.mass, work.bias
-    )
-    if status != STATUS_OK:
-        return status
-    jac = work.jacobian
-    xd, yd, phid = state[3], state[4], state[5]
-    lag = plant.actuator.lag_rate
-    decay = math.exp(-lag * offset) if lag > 0.0 else 0.0
+    # Every record field is read once, up front, and the function has one return: numba
+    # references each array it reads, and its LLVM pass removes those reference counts (an
+    # atomic operation each) only when they are not interleaved with others along branches;
+    # written this way a call costs 0.37 us instead of 0.50 (prr-bench).
+    friction = plant.friction
     slider_force = plant.disturbance.slider_force
     wrench = plant.disturbance.platform_wrench
+    lag = plant.actuator.lag_rate
+    jac = work.jacobian
+    mass = work.mass
+    bias = work.bias
     rhs = work.rhs
-    rhs[0] = wrench[k, 0] - work.bias[0]
-    rhs[1] = wrench[k, 1] - work.bias[1]
-    rhs[2] = wrench[k, 2] - work.bias[2]
-    for leg in range(3):
-        v = jac[leg, 0] * xd + jac[leg, 1] * yd + jac[leg, 2] * phid
-        friction, bristle_rate = leg_friction(plant.friction, leg, v, state[6 + leg])
-        out[6 + leg] = bristle_rate
-        motor = target[leg] if lag <= 0.0 else target[leg] + (start[leg] - target[leg]) * decay
-        net = motor - friction + slider_force[k, leg]
-        rhs[0] += jac[leg, 0] * net
-        rhs[1] += jac[leg, 1] * net
-        rhs[2] += jac[leg, 2] * net
     inverse = work.mass_inverse
-    if inverse3_into(work.mass, inverse) == 0.0:
-        return STATUS_GUIDE_SINGULAR
-    for r in range(3):
-        out[3 + r] = inverse[r, 0] * rhs[0] + inverse[r, 1] * rhs[1] + inverse[r, 2] * rhs[2]
-    out[0] = xd
-    out[1] = yd
-    out[2] = phid
-    return STATUS_OK
+    status = mass_and_bias_into(plant.geometry, theta, state, state[3:6], jac, mass, bias)
+    if status == STATUS_OK:
+        xd, yd, phid = state[3], state[4], state[5]
+        decay = math.exp(-lag * offset) if lag > 0.0 else 0.0
+        rhs[0] = wrench[k, 0] - bias[0]
+        rhs[1] = wrench[k, 1] - bias[1]
+        rhs[2] = wrench[k, 2] - bias[2]
+        for leg in range(3):
+            v = jac[leg, 0] * xd + jac[leg, 1] * yd + jac[leg, 2] * phid
+            friction_force, bristle_rate = leg_friction(friction, leg, v, state[6 + leg])
+            out[6 + leg] = bristle_rate
+            motor = target[leg] if lag <= 0.0 else target[leg] + (start[leg] - target[leg]) * decay
+            net = motor - friction_force + slider_force[k, leg]
+            rhs[0] += jac[leg, 0] * net
+            rhs[1] += jac[leg, 1] * net
+            rhs[2] += jac[leg, 2] * net
+        if inverse3_into(mass, inverse) == 0.0:
+            status = STATUS_GUIDE_SINGULAR
+        else:
+            for r in range(3):
+                out[3 + r] = (
+                    inverse[r, 0] * rhs[0] + inverse[r, 1] * rhs[1] + inverse[r, 2] * rhs[2]
+                )
+            out[0] = xd
+            out[1] = yd
+            out[2] = phid
+    return status
 
 
 @jit
@@ -135,35 +142,42 @@ def rk4_period_into(plant, theta, k, start, target, state, period, substeps, wor
 
     Returns ``STATUS_OK`` or the kinematics status of a stage that left the reachable set.
     """
+    # One return and no stage views held across branches, for the reason given in
+    # rates_at_into: stages[0..3] are the slopes k1..k4, stages[4] the stage state.
     h = period / substeps
-    k1 = work.stages[0]
-    k2 = work.stages[1]
-    k3 = work.stages[2]
-    k4 = work.stages[3]
-    stage = work.stages[4]
-    for step in range(substeps):
+    stages = work.stages
+    status = STATUS_OK
+    step = 0
+    while status == STATUS_OK and step < substeps:
         t0 = step * h
-        status = rates_at_into(plant, theta, state, start, target, t0, k, work, k1)
-        if status != STATUS_OK:
-            return status
-        for j in range(STATE_SIZE):
-            stage[j] = state[j] + 0.5 * h * k1[j]
-        status = rates_at_into(plant, theta, stage, start, target, t0 + 0.5 * h, k, work, k2)
-        if status != STATUS_OK:
-            return status
-        for j in range(STATE_SIZE):
-            stage[j] = state[j] + 0.5 * h * k2[j]
-        status = rates_at_into(plant, theta, stage, start, target, t0 + 0.5 * h, k, work, k3)
-        if status != STATUS_OK:
-            return status
-        for j in range(STATE_SIZE):
-            stage[j] = state[j] + h * k3[j]
-        status = rates_at_into(plant, theta, stage, start, target, t0 + h, k, work, k4)
-        if status != STATUS_OK:
-            return status
-        for j in range(STATE_SIZE):
-            state[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-    return STATUS_OK
+        status = rates_at_into(plant, theta, state, start, target, t0, k, work, stages[0])
+        if status == STATUS_OK:
+            for j in range(STATE_SIZE):
+                stages[4, j] = state[j] + 0.5 * h * stages[0, j]
+            status = rates_at_into(
+                plant, theta, stages[4], start, target, t0 + 0.5 * h, k, work, stages[1]
+            )
+        if status == STATUS_OK:
+            for j in range(STATE_SIZE):
+                stages[4, j] = state[j] + 0.5 * h * stages[1, j]
+            status = rates_at_into(
+                plant, theta, stages[4], start, target, t0 + 0.5 * h, k, work, stages[2]
+            )
+        if status == STATUS_OK:
+            for j in range(STATE_SIZE):
+                stages[4, j] = state[j] + h * stages[2, j]
+            status = rates_at_into(
+                plant, theta, stages[4], start, target, t0 + h, k, work, stages[3]
+            )
+        if status == STATUS_OK:
+            for j in range(STATE_SIZE):
+                state[j] += (
+                    h
+                    / 6.0
+                    * (stages[0, j] + 2.0 * stages[1, j] + 2.0 * stages[2, j] + stages[3, j])
+                )
+        step += 1
+    return status
 
 
 @jit

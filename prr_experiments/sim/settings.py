@@ -8,6 +8,8 @@ from dataclasses import dataclass
 INTEGRATORS = ("rk4", "scipy")
 PLANTS = ("model", "mujoco")
 VELOCITY_SOURCES = ("exact", "difference", "filtered_difference")
+#: The most threads ``sim.threads`` may ask for.
+MAX_THREADS = 256
 #: Default largest RK4 step of the smooth plant (s); see :mod:`prr_experiments.sim.stepping`.
 MAX_STEP = 1e-4
 
@@ -117,6 +119,10 @@ class SimSettings:
     replicates : int
         How many runs of the same setup with seeds ``s .. s + N - 1`` for every random effect
         (sensor noise, disturbance noise, torque noise, random model errors).
+    threads : int
+        Threads that run a run's replicates at once (``numba.prange``; at most numba's
+        ``NUMBA_NUM_THREADS``); 1 runs them one after another. Keep 1 under a launcher that
+        already runs one job per core (joblib, SLURM arrays): threads would compete with it.
     """
 
     control_rate: float = 10_000.0
@@ -133,8 +139,13 @@ class SimSettings:
     initial_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     sensor: SensorSettings = SensorSettings()
     replicates: int = 1
+    threads: int = 1
 
     def __post_init__(self) -> None:
+        if int(self.threads) != self.threads or not 1 <= self.threads <= MAX_THREADS:
+            raise ValueError(
+                f"sim.threads = {self.threads!r} is not allowed: an integer in [1, {MAX_THREADS}]"
+            )
         if int(self.replicates) != self.replicates or not 1 <= self.replicates <= 10_000:
             raise ValueError(
                 f"sim.replicates = {self.replicates!r} is not allowed: an integer in [1, 10000]"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numba
 from numba.typed import List
 
 from prr_experiments.control import Controller
@@ -121,7 +122,9 @@ def execute(setup: RunSetup) -> SimulationResult:
 
 def execute_replicates(setup: RunSetup) -> list[SimulationResult]:
     """Run every replicate of a prepared setup. On our RK4 plant all of them run in one
-    compiled call (:func:`prr_experiments.sim.loop.run_replicates`)."""
+    compiled call (:func:`prr_experiments.sim.loop.run_replicates`), on ``settings.threads``
+    threads when that is more than 1 (:func:`~prr_experiments.sim.loop.run_replicates_parallel`;
+    the results are the same)."""
     if len(setup.replicates) == 1 or not _compiled(setup):
         return [_run_one(setup, replicate) for replicate in setup.replicates]
     plants, sensors, params, states, logs = List(), List(), List(), List(), List()
@@ -131,7 +134,13 @@ def execute_replicates(setup: RunSetup) -> list[SimulationResult]:
         params.append(replicate.params)
         states.append(replicate.controller.initial_state(setup.references.pose[0]))
         logs.append(new_run_log(setup.times.size, replicate.params.theta_nominal.size))
-    outcomes = loop.run_replicates(
+    threads = min(setup.settings.threads, len(setup.replicates), numba.config.NUMBA_NUM_THREADS)
+    if threads > 1:
+        numba.set_num_threads(threads)
+        run = loop.run_replicates_parallel
+    else:
+        run = loop.run_replicates
+    outcomes = run(
         plants, sensors, params, states, setup.references, setup.initial_state,
         setup.substeps, logs,
     )  # fmt: skip

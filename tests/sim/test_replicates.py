@@ -78,3 +78,39 @@ def test_mean_interval_of_constant_values_and_of_one_value():
     assert mean_interval(np.full(5, 2.5)) == (2.5, 2.5)
     low, high = mean_interval(np.array([1.0]))
     assert np.isnan(low) and np.isnan(high)
+
+
+@pytest.mark.slow
+def test_replicates_on_threads_equal_the_serial_loop_bit_for_bit(robot):
+    controller = as_controller(robot, references=REFERENCES)
+    effects = PlantEffects(
+        disturbance=DisturbanceSettings(kind="white_noise", magnitude=20.0, seed=3),
+        actuator=ActuatorSettings(torque_noise=0.01, seed=11),
+    )
+    sensor = SensorSettings(seed=5, position_noise=1e-6, velocity_noise=1e-4)
+    runs = {
+        threads: execute_replicates(
+            prepare_run(
+                robot,
+                controller,
+                tr.paper(),
+                SimSettings(replicates=5, threads=threads, sensor=sensor),
+                effects=effects,
+            )
+        )
+        for threads in (1, 2)
+    }
+    for serial, threaded in zip(runs[1], runs[2], strict=True):
+        assert threaded.status == serial.status
+        for name in ("pose", "torque", "q_measured", "applied_force", "theta_hat"):
+            np.testing.assert_array_equal(
+                getattr(threaded, name), getattr(serial, name), err_msg=name
+            )
+    assert not np.array_equal(runs[2][0].torque, runs[2][1].torque)
+
+
+@pytest.mark.parametrize("threads", [0, 1.5, 257])
+def test_threads_outside_their_range_are_refused(threads):
+    allowed = r"sim.threads = .* is not allowed: an integer in \[1, 256\]"
+    with pytest.raises(ValueError, match=allowed):
+        SimSettings(threads=threads)
