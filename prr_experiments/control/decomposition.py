@@ -84,15 +84,24 @@ def _parts_into(
     (:func:`~prr_experiments.control.laws.printed_as_law`), from the logged measurements
     instead of a live loop; the filtered-difference acceleration is replayed from ``q_dot``.
     """
+    # Per-leg loops and work arrays made once: numba compiles ``a @ x`` into a BLAS call and
+    # every array expression into an allocation, which made this 30 ms a run (40 % of the
+    # simulation it decomposes) before.
     desired = new_state_terms()
     measured = new_state_terms()
     jac = np.empty((3, 3))
     jac_inv = np.empty((3, 3))
+    pose_rate = np.empty(3)
     count = theta_used.shape[1]
     regressor = np.zeros((3, count))
+    ref_rate = np.empty(3)
+    ref_accel = np.empty(3)
+    matched_rate = np.empty(3)
+    matched_accel = np.empty(3)
     gamma, lam, sync_gain = gains.Gamma, gains.Lambda, gains.K_C
     position_gain = gains.K_r * lam + gains.K_e
     velocity_gain = gains.K_r * (1.0 + gamma) + position_gain * gamma * sync_gain
+    filter_acceleration = gains.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE
     alpha = math.exp(-gains.acceleration_filter_rate * period)
     filtered = np.zeros(3)
     for k in range(q.shape[0]):
@@ -107,37 +116,60 @@ def _parts_into(
         if not ok:
             out[:, k, :] = np.nan
             continue
-        state_terms_into(geometry, pose, jac_inv @ q_dot[k], measured)
-        jac_d = desired.jacobian
-        q_d_dot = jac_d @ rate_d
-        q_d_ddot = jac_d @ accel_d + desired.jacobian_rate @ rate_d
-        tracking = q[k] - desired.q
-        tracking_rate = q_dot[k] - q_d_dot
-        out[0, k, :] = -velocity_gain * tracking_rate
-        out[1, k, :] = -position_gain * tracking
-        out[2, k, :] = -position_gain * gamma * sync_gain * ((jac_d - jac) @ rate_d)
-        # A-S's u and u_dot (printed law), with its acceleration estimate.
-        eps = sync_gain * (q_dot[k] - jac @ rate_d)
-        accel = q_d_ddot
-        if gains.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE:
+        if filter_acceleration:
             for leg in range(3):
                 raw = 0.0 if k == 0 else (q_dot[k, leg] - q_dot[k - 1, leg]) / period
                 filtered[leg] = alpha * filtered[leg] + (1.0 - alpha) * raw
-            accel = filtered.copy()
-        ref_rate = q_d_dot - gamma * tracking_rate - lam * (tracking + gamma * eps)
-        sync_rate = sync_gain * (accel - measured.jacobian_rate @ rate_d - jac @ accel_d)
-        ref_accel = (
-            q_d_ddot - gamma * (accel - q_d_ddot) - lam * (tracking_rate + gamma * sync_rate)
-        )
+        for r in range(3):
+            pose_rate[r] = jac_inv[r, 0] * q_dot[k, 0] + jac_inv[r, 1] * q_dot[k, 1]
+            pose_rate[r] += jac_inv[r, 2] * q_dot[k, 2]
+        state_terms_into(geometry, pose, pose_rate, measured)
+        jac_d = desired.jacobian
+        jac_rate_d = desired.jacobian_rate
+        jac_rate = measured.jacobian_rate
+        for leg in range(3):
+            q_d_dot = 0.0  # J_P(X_d) X_d_dot
+            q_d_ddot = 0.0  # J_P(X_d) X_d_ddot + J_P_dot(X_d) X_d_dot
+            along = 0.0  # J_P(X_hat) X_d_dot
+            along_rate = 0.0  # J_P_dot(X_hat) X_d_dot
+            along_accel = 0.0  # J_P(X_hat) X_d_ddot
+            for c in range(3):
+                q_d_dot += jac_d[leg, c] * rate_d[c]
+                q_d_ddot += jac_d[leg, c] * accel_d[c] + jac_rate_d[leg, c] * rate_d[c]
+                along += jac[leg, c] * rate_d[c]
+                along_rate += jac_rate[leg, c] * rate_d[c]
+                along_accel += jac[leg, c] * accel_d[c]
+            tracking = q[k, leg] - desired.q[leg]
+            tracking_rate = q_dot[k, leg] - q_d_dot
+            out[0, k, leg] = -velocity_gain[leg] * tracking_rate
+            out[1, k, leg] = -position_gain[leg] * tracking
+            out[2, k, leg] = -position_gain[leg] * gamma[leg] * sync_gain[leg] * (q_d_dot - along)
+            # A-S's u and u_dot (printed law), with its acceleration estimate.
+            eps = sync_gain[leg] * (q_dot[k, leg] - along)
+            accel = filtered[leg] if filter_acceleration else q_d_ddot
+            sync_rate = sync_gain[leg] * (accel - along_rate - along_accel)
+            ref_rate[leg] = (
+                q_d_dot - gamma[leg] * tracking_rate - lam[leg] * (tracking + gamma[leg] * eps)
+            )
+            ref_accel[leg] = (
+                q_d_ddot
+                - gamma[leg] * (accel - q_d_ddot)
+                - lam[leg] * (tracking_rate + gamma[leg] * sync_rate)
+            )
+            # The matched plain adaptive controller: Gamma = 0, Lambda'.
+            matched_rate[leg] = q_d_dot - matched_lambda[leg] * tracking
+            matched_accel[leg] = q_d_ddot - matched_lambda[leg] * tracking_rate
         for which in range(2):
-            if which == 1:
-                # The matched plain adaptive controller: Gamma = 0, Lambda'.
-                ref_rate = q_d_dot - matched_lambda * tracking
-                ref_accel = q_d_ddot - matched_lambda * tracking_rate
-            regressor_into(measured, ref_rate, ref_accel, regressor)
+            rate = ref_rate if which == 0 else matched_rate
+            accel_ref = ref_accel if which == 0 else matched_accel
+            regressor_into(measured, rate, accel_ref, regressor)
             if count > N_PARAMETERS:
-                friction_regressor_into(ref_rate, coulomb_velocity, regressor)
-            out[3 + which, k, :] = regressor @ theta_used[k]
+                friction_regressor_into(rate, coulomb_velocity, regressor)
+            for leg in range(3):
+                model = 0.0
+                for c in range(count):
+                    model += regressor[leg, c] * theta_used[k, c]
+                out[3 + which, k, leg] = model
 
 
 def feedback_parts(controller: Controller, result, references: np.ndarray) -> FeedbackParts | None:
@@ -166,7 +198,7 @@ def feedback_parts(controller: Controller, result, references: np.ndarray) -> Fe
     _parts_into(
         params.geometry,
         sync,
-        matched["Lambda"],
+        np.broadcast_to(np.asarray(matched["Lambda"], dtype=float), (3,)).copy(),
         float(params.period),
         float(params.estimator.coulomb_velocity),
         np.ascontiguousarray(references[:count], dtype=float),
