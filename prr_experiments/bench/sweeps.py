@@ -85,9 +85,13 @@ def bench_job_overhead(compose_ms: float, jobs: int = 21) -> dict:
     from prr_experiments.sim.simulate import execute
 
     masses = ",".join(f"{0.05 * k:g}" for k in range(jobs))
+    # The least of two tries of each: one slow try (another process on the machine) would
+    # otherwise move the difference by tens of milliseconds a job.
     with tempfile.TemporaryDirectory() as root:
-        one = _multirun(["payload.mass=0"], Path(root, "one"), [])
-        many = _multirun([f"payload.mass={masses}"], Path(root, "many"), [])
+        one = min(_multirun(["payload.mass=0"], Path(root, f"one{t}"), []) for t in range(2))
+        many = min(
+            _multirun([f"payload.mass={masses}"], Path(root, f"many{t}"), []) for t in range(2)
+        )
     per_job = (many - one) / (jobs - 1)
     setup = build_experiment(load_config(["output.figures=false"])).setup
     execute(setup)
