@@ -29,7 +29,15 @@ DISTURBANCE_TARGETS = ("sliders", "platform")
 
 def _legs(name: str, value, low: float = 0.0, strict: bool = False) -> tuple[float, ...]:
     """Three finite values ``>= low`` (``> low`` if strict), one per leg."""
-    values = tuple(float(v) for v in np.broadcast_to(np.asarray(value, dtype=float), (3,)))
+    if (
+        isinstance(value, tuple | list)
+        and len(value) == 3
+        and all(isinstance(v, int | float) for v in value)
+    ):
+        # The common case, without numpy (this runs for every per-leg field of every run).
+        values = tuple(float(v) for v in value)
+    else:
+        values = tuple(float(v) for v in np.broadcast_to(np.asarray(value, dtype=float), (3,)))
     bad = [v for v in values if not math.isfinite(v) or (v <= low if strict else v < low)]
     if bad:
         relation = ">" if strict else ">="
@@ -347,3 +355,7 @@ class PlantEffects:
                 "steps once per period, so it cannot follow a torque lag within one"
             )
         return None
+
+
+#: The ideal plant's effects (every default; frozen, so one instance serves every run).
+IDEAL_EFFECTS = PlantEffects()

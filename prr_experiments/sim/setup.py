@@ -20,6 +20,7 @@ from prr_experiments.control.records import ControllerParams, EstimatorMode
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.model import _format_pose
 from prr_experiments.sim.effects import (
+    IDEAL_EFFECTS,
     PlantEffects,
     actuator_model,
     disturbance_signals,
@@ -92,7 +93,7 @@ def plant_model(
 ) -> PlantModel:
     """The compiled plant of ``robot``: the run's true parameters, its real-world effects over
     the sample ``times`` (``seed_offset``: the replicate) and the health limits."""
-    effects = PlantEffects() if effects is None else effects
+    effects = IDEAL_EFFECTS if effects is None else effects
     times = np.zeros(1) if times is None else times
     period = settings.control_period
     limits = HealthLimits(
@@ -308,7 +309,7 @@ def prepare_run(
         )
     controller = controllers[0]
     payload = PayloadSettings() if payload is None else payload
-    effects = PlantEffects() if effects is None else effects
+    effects = IDEAL_EFFECTS if effects is None else effects
     period = settings.control_period
     if settings.plant == "mujoco" and (problem := effects.mujoco_problem()):
         raise RunSetupError("sim.plant", f"sim.plant = 'mujoco' is not allowed with {problem}")
