@@ -63,13 +63,14 @@ from prr_experiments.sim.records import PayloadSchedule, References, new_run_log
 from prr_experiments.sim.setup import plant_model, prepare_run, reference_samples, sample_times
 
 #: Issue 14's targets (us, ms, s; the ratio one is against MuJoCo's mj_step, same process).
+#: The per-job overhead is judged beyond both of Hydra's compositions of each job
+#: (``sweep_job_overhead_ms`` still counts the second one, so it is reported, not judged).
 TARGETS = {
     "plant_derivative_us": 0.4,
     "controller_step_us": 5.0,
     "paper_run_ms": 4.0,
     "control_period_us": 10.0,
     "control_period_over_mujoco_step": 0.7,
-    "sweep_job_overhead_ms": 50.0,
     "sweep_job_overhead_beyond_hydra_ms": 50.0,
     "study_efficiency": 0.75,
 }
