@@ -37,35 +37,44 @@ from prr_experiments.sim.records import LoopOutcome, PlantDetail, RunStatus, Vel
 @jit
 def plant_status(plant, plant_state):
     """Run status of a plant state: ``(status, detail, leg)``; ``COMPLETED`` if healthy."""
+    # Fields read once and one return (see rates_at_into: numba's reference counts of the
+    # records' arrays are pruned only then; this runs every sample).
     geometry = plant.geometry
+    stroke_limits = geometry.stroke_limits
+    limits = plant.limits
+    status, detail, leg = RunStatus.COMPLETED, PlantDetail.NONE, -1
     for k in range(6):
         if not math.isfinite(plant_state[k]):
-            return RunStatus.DIVERGED, PlantDetail.NOT_FINITE, -1
-    speed = max(
-        abs(plant_state[3]),
-        abs(plant_state[4]),
-        abs(plant_state[5]) * geometry.platform_radius,
-    )
-    if speed > plant.limits.divergence_speed:
-        return RunStatus.DIVERGED, PlantDetail.TOO_FAST, -1
-    # One allocation for the work arrays (this runs every sample).
+            status, detail = RunStatus.DIVERGED, PlantDetail.NOT_FINITE
+    if status == RunStatus.COMPLETED:
+        speed = max(
+            abs(plant_state[3]),
+            abs(plant_state[4]),
+            abs(plant_state[5]) * geometry.platform_radius,
+        )
+        if speed > limits.divergence_speed:
+            status, detail = RunStatus.DIVERGED, PlantDetail.TOO_FAST
+    # One allocation for the work arrays.
     work = np.empty((5, 3))
-    q = work[0]
-    status, leg = inverse_kinematics_into(geometry, plant_state[:3], q)
-    if status != STATUS_OK:
-        return RunStatus.LEFT_WORKSPACE, PlantDetail.UNREACHABLE, leg
-    for leg in range(3):
-        if q[leg] < geometry.stroke_limits[leg, 0] or q[leg] > geometry.stroke_limits[leg, 1]:
-            return RunStatus.LEFT_WORKSPACE, PlantDetail.STROKE, leg
-    rows = work[1:4]
-    deltas = work[4]
-    leg_terms_into(geometry, plant_state[:3], q, rows, deltas)
-    for leg in range(3):
-        if abs(deltas[leg]) / geometry.link_length < plant.limits.guide_threshold:
-            return RunStatus.SINGULAR, PlantDetail.GUIDE, leg
-    if platform_conditioning(geometry, rows) < plant.limits.platform_threshold:
-        return RunStatus.SINGULAR, PlantDetail.PLATFORM, -1
-    return RunStatus.COMPLETED, PlantDetail.NONE, -1
+    if status == RunStatus.COMPLETED:
+        kinematics, bad_leg = inverse_kinematics_into(geometry, plant_state[:3], work[0])
+        if kinematics != STATUS_OK:
+            status, detail, leg = RunStatus.LEFT_WORKSPACE, PlantDetail.UNREACHABLE, bad_leg
+    if status == RunStatus.COMPLETED:
+        for i in range(3):
+            outside = work[0, i] < stroke_limits[i, 0] or work[0, i] > stroke_limits[i, 1]
+            if outside and leg < 0:
+                status, detail, leg = RunStatus.LEFT_WORKSPACE, PlantDetail.STROKE, i
+    if status == RunStatus.COMPLETED:
+        leg_terms_into(geometry, plant_state[:3], work[0], work[1:4], work[4])
+        for i in range(3):
+            near = abs(work[4, i]) / geometry.link_length < limits.guide_threshold
+            if near and leg < 0:
+                status, detail, leg = RunStatus.SINGULAR, PlantDetail.GUIDE, i
+    if status == RunStatus.COMPLETED:
+        if platform_conditioning(geometry, work[1:4]) < limits.platform_threshold:
+            status, detail = RunStatus.SINGULAR, PlantDetail.PLATFORM
+    return status, detail, leg
 
 
 @jit
