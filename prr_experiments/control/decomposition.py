@@ -27,7 +27,8 @@ import numpy as np
 
 from prr_experiments._jit import jit
 from prr_experiments.control.controllers import Controller, feedback_gains, matched_adaptive_gains
-from prr_experiments.control.records import AccelerationEstimate, ControlLaw
+from prr_experiments.control.laws import desired_joint_motion
+from prr_experiments.control.records import AccelerationEstimate, ControlLaw, ReferenceSample
 from prr_experiments.robot.dynamics import (
     friction_regressor_into,
     new_state_terms,
@@ -35,7 +36,7 @@ from prr_experiments.robot.dynamics import (
     state_terms_into,
 )
 from prr_experiments.robot.geometry import N_PARAMETERS
-from prr_experiments.robot.kinematics import STATUS_OK, inverse3_into, jacobian_into
+from prr_experiments.robot.kinematics import inverse3_into, jacobian_into
 
 
 class FeedbackParts(NamedTuple):
@@ -105,12 +106,12 @@ def _parts_into(
     alpha = math.exp(-gains.acceleration_filter_rate * period)
     filtered = np.zeros(3)
     for k in range(q.shape[0]):
-        pose_d = references[k, 0:3]
         rate_d = references[k, 3:6]
         accel_d = references[k, 6:9]
         pose = pose_estimate[k]
-        status, _, _ = state_terms_into(geometry, pose_d, rate_d, desired)
-        ok = status == STATUS_OK
+        # The controller's own desired joint motion (its inertia basis is not needed here).
+        reference = ReferenceSample(references[k, 0:3], rate_d, accel_d)
+        ok, q_d_dot, q_d_ddot = desired_joint_motion(geometry, reference, desired, False)
         ok = ok and jacobian_into(geometry, pose, q[k], jac) != 0.0
         ok = ok and inverse3_into(jac, jac_inv) != 0.0
         if not ok:
@@ -124,41 +125,37 @@ def _parts_into(
             pose_rate[r] = jac_inv[r, 0] * q_dot[k, 0] + jac_inv[r, 1] * q_dot[k, 1]
             pose_rate[r] += jac_inv[r, 2] * q_dot[k, 2]
         state_terms_into(geometry, pose, pose_rate, measured)
-        jac_d = desired.jacobian
-        jac_rate_d = desired.jacobian_rate
         jac_rate = measured.jacobian_rate
         for leg in range(3):
-            q_d_dot = 0.0  # J_P(X_d) X_d_dot
-            q_d_ddot = 0.0  # J_P(X_d) X_d_ddot + J_P_dot(X_d) X_d_dot
             along = 0.0  # J_P(X_hat) X_d_dot
             along_rate = 0.0  # J_P_dot(X_hat) X_d_dot
             along_accel = 0.0  # J_P(X_hat) X_d_ddot
             for c in range(3):
-                q_d_dot += jac_d[leg, c] * rate_d[c]
-                q_d_ddot += jac_d[leg, c] * accel_d[c] + jac_rate_d[leg, c] * rate_d[c]
                 along += jac[leg, c] * rate_d[c]
                 along_rate += jac_rate[leg, c] * rate_d[c]
                 along_accel += jac[leg, c] * accel_d[c]
             tracking = q[k, leg] - desired.q[leg]
-            tracking_rate = q_dot[k, leg] - q_d_dot
+            tracking_rate = q_dot[k, leg] - q_d_dot[leg]
             out[0, k, leg] = -velocity_gain[leg] * tracking_rate
             out[1, k, leg] = -position_gain[leg] * tracking
-            out[2, k, leg] = -position_gain[leg] * gamma[leg] * sync_gain[leg] * (q_d_dot - along)
+            out[2, k, leg] = (
+                -position_gain[leg] * gamma[leg] * sync_gain[leg] * (q_d_dot[leg] - along)
+            )
             # A-S's u and u_dot (printed law), with its acceleration estimate.
             eps = sync_gain[leg] * (q_dot[k, leg] - along)
-            accel = filtered[leg] if filter_acceleration else q_d_ddot
+            accel = filtered[leg] if filter_acceleration else q_d_ddot[leg]
             sync_rate = sync_gain[leg] * (accel - along_rate - along_accel)
             ref_rate[leg] = (
-                q_d_dot - gamma[leg] * tracking_rate - lam[leg] * (tracking + gamma[leg] * eps)
+                q_d_dot[leg] - gamma[leg] * tracking_rate - lam[leg] * (tracking + gamma[leg] * eps)
             )
             ref_accel[leg] = (
-                q_d_ddot
-                - gamma[leg] * (accel - q_d_ddot)
+                q_d_ddot[leg]
+                - gamma[leg] * (accel - q_d_ddot[leg])
                 - lam[leg] * (tracking_rate + gamma[leg] * sync_rate)
             )
             # The matched plain adaptive controller: Gamma = 0, Lambda'.
-            matched_rate[leg] = q_d_dot - matched_lambda[leg] * tracking
-            matched_accel[leg] = q_d_ddot - matched_lambda[leg] * tracking_rate
+            matched_rate[leg] = q_d_dot[leg] - matched_lambda[leg] * tracking
+            matched_accel[leg] = q_d_ddot[leg] - matched_lambda[leg] * tracking_rate
         for which in range(2):
             rate = ref_rate if which == 0 else matched_rate
             accel_ref = ref_accel if which == 0 else matched_accel
