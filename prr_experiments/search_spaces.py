@@ -11,7 +11,7 @@ import math
 from collections.abc import Callable
 from typing import Literal
 
-from prr_experiments.sampled_limit import TUNING_MARGIN, velocity_gain, zoh_ratios
+from prr_experiments.control.sampled_limit import TUNING_MARGIN, velocity_gain, zoh_ratios
 
 #: Log-uniform search ranges ``(low, high)`` of each controller's gains (SI units).
 SEARCH_SPACES: dict[str, dict[str, tuple[float, float]]] = {
@@ -69,8 +69,8 @@ def edge_of_range(controller: str, gain: str, value: float) -> Literal["low", "h
 
 
 def velocity_ratio(controller: str, gains: dict[str, float], period: float, mass: float) -> float:
-    """The velocity ratio of :func:`prr_experiments.sampled_limit.zoh_ratios` (stable below 1)
-    of ``controller``'s ``gains`` (PD: ``K_d`` is the velocity gain, no model term)."""
+    """The velocity ratio of :func:`prr_experiments.control.sampled_limit.zoh_ratios` (stable
+    below 1) of ``controller``'s ``gains`` (PD: ``K_d`` is the velocity gain, no model term)."""
     if controller == "pd":
         return zoh_ratios(gains["K_d"], gains["K_p"], 0.0, period, mass)[0]
     gamma = gains.get("Gamma", 0.0)
@@ -115,7 +115,7 @@ def suggest_gains(
 
     With ``period`` (s) and ``mass`` (kg, the lightest joint-space mode), every gain's upper
     bound is capped in :data:`SAMPLING_ORDER` so that the trial stays within
-    :data:`~prr_experiments.sampled_limit.TUNING_MARGIN` of the sampled-data limit
+    :data:`~prr_experiments.control.sampled_limit.TUNING_MARGIN` of the sampled-data limit
     (``docs/controllers.md``): no trial is spent on gains that diverge under the zero-order
     hold. Returns the gains in :data:`SEARCH_SPACES` order.
     """

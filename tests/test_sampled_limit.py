@@ -6,7 +6,7 @@ from scipy.linalg import expm
 
 from prr_experiments import trajectories as tr
 from prr_experiments.control import EstimatorSettings, adaptive_matched_controller, as_controller
-from prr_experiments.sampled_limit import (
+from prr_experiments.control.sampled_limit import (
     gamma_limit,
     lightest_joint_mass,
     velocity_gain,

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from prr_experiments.sampled_limit import TUNING_MARGIN, gamma_limit
+from prr_experiments.control.sampled_limit import TUNING_MARGIN, gamma_limit
 from prr_experiments.search_spaces import (
     EDGE_FACTOR,
     SEARCH_SPACES,

@@ -12,7 +12,9 @@ import math
 
 import numpy as np
 
-from prr_experiments.control.records import ControlLaw, ControllerParams, EstimatorMode
+from prr_experiments.control.laws.as_printed import AccelerationEstimate, PrintedASLaw
+from prr_experiments.control.laws.pd import PDLaw
+from prr_experiments.control.records import ControllerParams, EstimatorMode
 from prr_experiments.robot import PRRRobot
 
 ROTATE = np.array([[0.0, -1.0], [1.0, 0.0]])  # E, the 90-degree rotation
@@ -128,7 +130,11 @@ class NumpyController:
     """
 
     def __init__(self, robot: PRRRobot, params: ControllerParams, home_pose):
-        if params.law == ControlLaw.AS_LYAPUNOV or params.sync.acceleration_estimate != 0:
+        law = params.law
+        printed = isinstance(law, PrintedASLaw)
+        if not isinstance(law, PDLaw) and not (
+            printed and law.acceleration_estimate == AccelerationEstimate.DESIRED
+        ):
             raise NotImplementedError(
                 "the numpy reference implements the printed A-S variant with accel_estimate "
                 "'desired' only"
@@ -147,7 +153,8 @@ class NumpyController:
 
     def step(self, reference, q, q_dot):
         params, model = self.params, self.model
-        sync_gains = params.sync
+        law = params.law
+        is_pd = isinstance(law, PDLaw)
         pose_d, rate_d, accel_d = reference[:3], reference[3:6], reference[6:]
         q_d, jac_d, jac_d_rate, _, _ = model.terms(pose_d, rate_d)
         q_d_dot = jac_d @ rate_d
@@ -157,10 +164,9 @@ class NumpyController:
         pose_rate = np.linalg.solve(jac, q_dot)
         _, jac, jac_rate, mass_basis, bias_basis = model.terms(self.pose, pose_rate)
         error, error_rate = q - q_d, q_dot - q_d_dot
-        sync = sync_gains.K_C * (q_dot - jac @ rate_d)
-        if params.law == ControlLaw.PD:
-            force = -params.pd.K_p * error - params.pd.K_d * error_rate
-            if params.pd.feedforward:
+        if is_pd:
+            force = -law.K_p * error - law.K_d * error_rate
+            if law.feedforward:
                 _, _, _, mb, nb = model.terms(pose_d, rate_d)
                 theta = params.theta_nominal
                 mass = np.tensordot(theta[:5], mb, axes=1)
@@ -169,6 +175,8 @@ class NumpyController:
                 force = force + theta[5] * q_d_dot
             regressor = sliding = None
         else:
+            sync_gains = law.gains
+            sync = sync_gains.K_C * (q_dot - jac @ rate_d)
             gamma, lam = sync_gains.Gamma, sync_gains.Lambda
             coupled = error + gamma * sync
             ref_rate = q_d_dot - gamma * error_rate - lam * coupled
@@ -180,7 +188,7 @@ class NumpyController:
         ratio = params.transmission_ratio
         torque = np.clip(force / ratio, -params.torque_limit, params.torque_limit)
         force = torque * ratio
-        if params.law != ControlLaw.PD and params.estimator.mode != EstimatorMode.NONE:
+        if not is_pd and params.estimator.mode != EstimatorMode.NONE:
             self._estimate(pose_rate, jac, jac_rate, mass_basis, bias_basis, regressor, sliding)
         self.applied_force = force
         return torque

@@ -30,9 +30,9 @@ from pathlib import Path
 
 import optuna
 
+from prr_experiments.control.sampled_limit import lightest_joint_mass
 from prr_experiments.experiment import build_experiment, load_config, run_experiment
 from prr_experiments.io import write_json
-from prr_experiments.sampled_limit import lightest_joint_mass
 from prr_experiments.search_spaces import SEARCH_SPACES, suggest_gains
 from prr_experiments.tuning.sampling import reseed
 

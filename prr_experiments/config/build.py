@@ -35,7 +35,9 @@ from prr_experiments.control import (
     as_controller,
     pd_controller,
 )
-from prr_experiments.control.controllers import ACCEL_ESTIMATES, ESTIMATOR_MODES, VARIANTS
+from prr_experiments.control.estimator_settings import ESTIMATOR_MODES
+from prr_experiments.control.laws.as_controllers import VARIANTS
+from prr_experiments.control.laws.as_printed import ACCEL_ESTIMATES
 from prr_experiments.control.model_error import ModelError
 from prr_experiments.robot import PARAMETER_NAMES, PRRRobot, RobotGeometry, RobotParameters
 from prr_experiments.robot.geometry import ESTIMABLE_PARAMETER_NAMES, FRICTION_PARAMETER_NAMES

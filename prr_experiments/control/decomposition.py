@@ -9,7 +9,7 @@ Expanded, the printed law's feedback ``-K_r r - K_e e*`` is the sum of
 
 because ``eps = K_C (q_dot - J_P(X_hat) X_d_dot) = K_C (e_dot + (J_P(X_d) - J_P(X_hat)) X_d_dot)``.
 Plain adaptive control with the matched gains
-(:func:`~prr_experiments.control.controllers.matched_adaptive_gains`) has the first two and not
+(:func:`~prr_experiments.control.gains.matched_adaptive_gains`) has the first two and not
 the third; its model term ``Y(q, q_dot, u', u_dot') theta_hat`` also differs from A-S's
 ``Y(q, q_dot, u, u_dot) theta_hat``, at the same ``theta_hat``. Both differences are computed
 here, sample by sample, with the controller's own model (geometry, gains) from what the run
@@ -26,9 +26,17 @@ from typing import NamedTuple
 import numpy as np
 
 from prr_experiments._jit import jit
-from prr_experiments.control.controllers import Controller, feedback_gains, matched_adaptive_gains
-from prr_experiments.control.laws import desired_joint_motion
-from prr_experiments.control.records import AccelerationEstimate, ControlLaw, ReferenceSample
+from prr_experiments.control.controller import Controller
+from prr_experiments.control.filters import backward_difference, low_pass
+from prr_experiments.control.gains import matched_adaptive_gains, printed_feedback_gains
+from prr_experiments.control.laws.adaptive import SyncGains
+from prr_experiments.control.laws.as_printed import (
+    AccelerationEstimate,
+    PrintedASLaw,
+    printed_reference,
+)
+from prr_experiments.control.motion import desired_joint_motion
+from prr_experiments.control.records import ReferenceSample
 from prr_experiments.robot.dynamics import (
     friction_regressor_into,
     new_state_terms,
@@ -67,24 +75,16 @@ class FeedbackParts(NamedTuple):
 
 @jit
 def _parts_into(
-    geometry,
-    gains,
-    matched_lambda,
-    period,
-    coulomb_velocity,
-    references,
-    q,
-    q_dot,
-    pose_estimate,
-    theta_used,
-    out,
-):
+    geometry, law, feedback_gains, matched_lambda, period, coulomb_velocity, logged, out
+):  # fmt: skip
     """Fill ``out`` (5, n, 3): velocity, position, coupling, model, matched model, per sample.
 
     Mirrors :func:`~prr_experiments.control.step.controller_step` with the printed law
-    (:func:`~prr_experiments.control.laws.printed_as_law`), from the logged measurements
-    instead of a live loop; the filtered-difference acceleration is replayed from ``q_dot``.
+    (:func:`~prr_experiments.control.laws.as_printed.printed_reference`), from the logged
+    measurements (``logged``: references, q, q_dot, pose estimate, theta used) instead of a
+    live loop; the filtered-difference acceleration is replayed from ``q_dot``.
     """
+    references, q, q_dot, pose_estimate, theta_used = logged
     # Per-leg loops and work arrays made once: numba compiles ``a @ x`` into a BLAS call and
     # every array expression into an allocation, which made this 30 ms a run (40 % of the
     # simulation it decomposes) before.
@@ -95,15 +95,11 @@ def _parts_into(
     pose_rate = np.empty(3)
     count = theta_used.shape[1]
     regressor = np.zeros((3, count))
-    ref_rate = np.empty(3)
-    ref_accel = np.empty(3)
-    matched_rate = np.empty(3)
-    matched_accel = np.empty(3)
+    references_per_law = np.empty((4, 3))  # u, u_dot of A-S; u', u_dot' of matched adaptive
+    gains = law.gains
     gamma, lam, sync_gain = gains.Gamma, gains.Lambda, gains.K_C
-    position_gain = gains.K_r * lam + gains.K_e
-    velocity_gain = gains.K_r * (1.0 + gamma) + position_gain * gamma * sync_gain
-    filter_acceleration = gains.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE
-    alpha = math.exp(-gains.acceleration_filter_rate * period)
+    filter_acceleration = law.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE
+    alpha = math.exp(-law.acceleration_filter_rate * period)
     filtered = np.zeros(3)
     for k in range(q.shape[0]):
         rate_d = references[k, 3:6]
@@ -119,8 +115,8 @@ def _parts_into(
             continue
         if filter_acceleration:
             for leg in range(3):
-                raw = 0.0 if k == 0 else (q_dot[k, leg] - q_dot[k - 1, leg]) / period
-                filtered[leg] = alpha * filtered[leg] + (1.0 - alpha) * raw
+                raw = backward_difference(q_dot[k, leg], q_dot[k - 1, leg], period, k == 0)
+                filtered[leg] = low_pass(filtered[leg], raw, alpha)
         for r in range(3):
             pose_rate[r] = jac_inv[r, 0] * q_dot[k, 0] + jac_inv[r, 1] * q_dot[k, 1]
             pose_rate[r] += jac_inv[r, 2] * q_dot[k, 2]
@@ -136,29 +132,24 @@ def _parts_into(
                 along_accel += jac[leg, c] * accel_d[c]
             tracking = q[k, leg] - desired.q[leg]
             tracking_rate = q_dot[k, leg] - q_d_dot[leg]
-            out[0, k, leg] = -velocity_gain[leg] * tracking_rate
-            out[1, k, leg] = -position_gain[leg] * tracking
-            out[2, k, leg] = (
-                -position_gain[leg] * gamma[leg] * sync_gain[leg] * (q_d_dot[leg] - along)
-            )
+            out[0, k, leg] = -feedback_gains.velocity[leg] * tracking_rate
+            out[1, k, leg] = -feedback_gains.position[leg] * tracking
+            out[2, k, leg] = -feedback_gains.coupling[leg] * (q_d_dot[leg] - along)
             # A-S's u and u_dot (printed law), with its acceleration estimate.
             eps = sync_gain[leg] * (q_dot[k, leg] - along)
             accel = filtered[leg] if filter_acceleration else q_d_ddot[leg]
-            sync_rate = sync_gain[leg] * (accel - along_rate - along_accel)
-            ref_rate[leg] = (
-                q_d_dot[leg] - gamma[leg] * tracking_rate - lam[leg] * (tracking + gamma[leg] * eps)
-            )
-            ref_accel[leg] = (
-                q_d_ddot[leg]
-                - gamma[leg] * (accel - q_d_ddot[leg])
-                - lam[leg] * (tracking_rate + gamma[leg] * sync_rate)
-            )
+            _, ref_rate, ref_accel = printed_reference(
+                gamma[leg], lam[leg], sync_gain[leg], tracking, tracking_rate, eps,
+                q_d_dot[leg], q_d_ddot[leg], accel, accel - along_rate - along_accel,
+            )  # fmt: skip
+            references_per_law[0, leg] = ref_rate
+            references_per_law[1, leg] = ref_accel
             # The matched plain adaptive controller: Gamma = 0, Lambda'.
-            matched_rate[leg] = q_d_dot[leg] - matched_lambda[leg] * tracking
-            matched_accel[leg] = q_d_ddot[leg] - matched_lambda[leg] * tracking_rate
+            references_per_law[2, leg] = q_d_dot[leg] - matched_lambda[leg] * tracking
+            references_per_law[3, leg] = q_d_ddot[leg] - matched_lambda[leg] * tracking_rate
         for which in range(2):
-            rate = ref_rate if which == 0 else matched_rate
-            accel_ref = ref_accel if which == 0 else matched_accel
+            rate = references_per_law[2 * which]
+            accel_ref = references_per_law[2 * which + 1]
             regressor_into(measured, rate, accel_ref, regressor)
             if count > N_PARAMETERS:
                 friction_regressor_into(rate, coulomb_velocity, regressor)
@@ -184,25 +175,32 @@ def feedback_parts(controller: Controller, result, references: np.ndarray) -> Fe
         ``X_d, X_d_dot, X_d_ddot`` at the run's samples (at least as many as it logged).
     """
     params = controller.params
-    if params.law != ControlLaw.AS_PRINTED:
+    if not isinstance(params.law, PrintedASLaw):
         return None
     count = result.time.size
-    sync = params.sync
+    sync = params.law.gains
     matched = matched_adaptive_gains(sync.K_r, sync.K_e, sync.Gamma, sync.Lambda, sync.K_C)
     # The theta_hat a sample used is the one logged after the sample before (nominal first).
     theta_used = np.vstack([result.theta_nominal[None, :], result.theta_hat[:-1]])
+    logged = tuple(
+        np.ascontiguousarray(values, dtype=float)
+        for values in (
+            references[:count],
+            result.q_measured,
+            result.q_dot_measured,
+            result.pose_estimate,
+            theta_used,
+        )
+    )
     out = np.empty((5, count, 3))
     _parts_into(
         params.geometry,
-        sync,
+        params.law,
+        printed_feedback_gains(sync.K_r, sync.K_e, sync.Gamma, sync.Lambda, sync.K_C),
         np.broadcast_to(np.asarray(matched["Lambda"], dtype=float), (3,)).copy(),
         float(params.period),
         float(params.estimator.coulomb_velocity),
-        np.ascontiguousarray(references[:count], dtype=float),
-        np.ascontiguousarray(result.q_measured, dtype=float),
-        np.ascontiguousarray(result.q_dot_measured, dtype=float),
-        np.ascontiguousarray(result.pose_estimate, dtype=float),
-        np.ascontiguousarray(theta_used, dtype=float),
+        logged,
         out,
     )
     return FeedbackParts(*out)
@@ -231,23 +229,21 @@ def decomposition_metrics(parts: FeedbackParts) -> dict[str, float]:
 
 
 def applied_gain_metrics(controller: Controller) -> dict[str, float]:
-    """The gains an adaptive controller runs with, for ``metrics.json`` (empty for PD).
+    """The gains an A-S-family controller runs with, for ``metrics.json`` (empty for others).
 
     ``applied_<gain>`` (``K_r``, ``K_e``, ``Gamma``, ``Lambda``, ``K_C``: what the compiled law
     reads, so for ``adaptive_matched`` the derived ``K_r'`` and ``Lambda'``),
     ``feedback_velocity_gain_Nspm`` and ``feedback_position_gain_Npm`` (the ``e_dot`` and ``e``
-    gains, :func:`~prr_experiments.control.controllers.feedback_gains`). Per leg
-    (``applied_K_r_1`` ...) when the legs differ, else one value.
+    gains of the printed law, :func:`~prr_experiments.control.gains.printed_feedback_gains`).
+    Per leg (``applied_K_r_1`` ...) when the legs differ, else one value.
     """
-    params = controller.params
-    if params.law == ControlLaw.PD:
+    sync = getattr(controller.params.law, "gains", None)
+    if not isinstance(sync, SyncGains):
         return {}
-    sync = params.sync
-    values = {f"applied_{name}": getattr(sync, name) for name in ("K_r", "K_e", "Gamma", "Lambda")}
-    values["applied_K_C"] = sync.K_C
-    gains = feedback_gains(params)
-    values["feedback_velocity_gain_Nspm"] = gains["velocity"]
-    values["feedback_position_gain_Npm"] = gains["position"]
+    values = {f"applied_{name}": getattr(sync, name) for name in SyncGains._fields}
+    gains = printed_feedback_gains(sync.K_r, sync.K_e, sync.Gamma, sync.Lambda, sync.K_C)
+    values["feedback_velocity_gain_Nspm"] = gains.velocity
+    values["feedback_position_gain_Npm"] = gains.position
     metrics = {}
     for key, value in values.items():
         value = np.asarray(value, dtype=float)

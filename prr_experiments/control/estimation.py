@@ -111,8 +111,9 @@ def filter_regressor(filtered, previous, current, alpha):
 
 @jit(inline=True)
 def update_estimate(
-    params, period, first_sample, estimate, terms, pose_rate, regressor, sliding, applied_force
-):
+    params, period, first_sample, estimate, work, terms, pose_rate, regressor, sliding,
+    applied_force,
+):  # fmt: skip
     """Advance the estimator by one sample; returns the prediction error ``e_1`` (3,) (N).
 
     Parameters
@@ -125,6 +126,8 @@ def update_estimate(
         regressors).
     estimate : EstimatorState
         Updated in place.
+    work : EstimatorWork
+        Scratch arrays (overwritten).
     terms : StateTerms
         The state terms at the controller's measured ``(X_hat, X_hat_dot)``.
     pose_rate : ndarray, shape (3,)
@@ -137,13 +140,13 @@ def update_estimate(
         ``F_a`` held over the last period (N).
     """
     theta_hat = estimate.theta_hat
-    gain = estimate.gain
+    gain = estimate.adaptation_gain
     count = theta_hat.shape[0]
     alpha = math.exp(-params.filter_rate * period)
-    momentum = estimate.momentum
-    transpose = estimate.transpose
-    friction = estimate.friction
-    prediction_regressors_into(terms, pose_rate, momentum, transpose, friction)
+    momentum = work.momentum
+    coriolis = work.coriolis
+    friction = work.friction
+    prediction_regressors_into(terms, pose_rate, momentum, coriolis, friction)
     if count > N_PARAMETERS:
         # The friction force is F_v(q_dot) = Y_v theta, with the per-leg columns at q_dot.
         friction_regressor_into(
@@ -151,22 +154,22 @@ def update_estimate(
         )
     if first_sample:
         estimate.previous_momentum[:, :] = momentum
-        estimate.previous_transpose[:, :] = transpose
+        estimate.previous_coriolis[:, :] = coriolis
         estimate.previous_friction[:, :] = friction
     filter_regressor(estimate.filtered_momentum, estimate.previous_momentum, momentum, alpha)
-    filter_regressor(estimate.filtered_transpose, estimate.previous_transpose, transpose, alpha)
+    filter_regressor(estimate.filtered_coriolis, estimate.previous_coriolis, coriolis, alpha)
     filter_regressor(estimate.filtered_friction, estimate.previous_friction, friction, alpha)
     # The force was held over the last period, so its filter update is exact.
     filtered_force = estimate.filtered_force
     for r in range(3):
         filtered_force[r] = alpha * filtered_force[r] + (1.0 - alpha) * applied_force[r]
     # W theta = F[F_a] for the true theta (no acceleration needed).
-    prediction = estimate.prediction
+    prediction = work.prediction
     for r in range(3):
         for c in range(count):
             prediction[r, c] = (
                 params.filter_rate * (momentum[r, c] - estimate.filtered_momentum[r, c])
-                - estimate.filtered_transpose[r, c]
+                - estimate.filtered_coriolis[r, c]
                 + estimate.filtered_friction[r, c]
             )
     prediction_error = np.zeros(3)
@@ -187,7 +190,7 @@ def update_estimate(
         norm = spectral_norm(gain, estimate.norm_vector)
         forgetting_rate = params.forgetting * (1.0 - norm / params.gain_bound)
         update_gain_matrix(
-            gain, prediction, forgetting_rate, period, estimate.gain_regressor, estimate.correction
+            gain, prediction, forgetting_rate, period, work.gain_regressor, work.correction
         )
     # theta_hat_dot = -P (Y^T r + W^T e_1); P is zero on the parameters not estimated.
     drive = np.empty(count)

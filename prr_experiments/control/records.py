@@ -1,12 +1,14 @@
-"""Named records of the compiled controller: its settings, its state, its per-sample signals.
+"""Named records of the compiled controller: its settings, its memory, its scratch space and
+its per-sample signals.
 
 A controller step is a nopython call on these ``NamedTuple``s of arrays (numba compiles and
-caches them like structs), so the code reads ``params.sync.K_r`` and ``state.estimator.gain``
-where it once read offsets into flat vectors. ``ControllerParams`` never changes during a run;
-``ControllerState`` is what the controller keeps between samples (its arrays are updated in
-place, and every run starts from a fresh one); ``ControlSignals`` is one sample's output.
-All vectors over the legs have shape (3,), over the parameters ``theta`` shape (n,): n = 6
-(``PARAMETER_NAMES``), or 12 when an adaptive controller also estimates per-leg friction
+caches them like structs). ``ControllerParams`` never changes during a run; its ``law`` field
+is the control law's own record (:mod:`prr_experiments.control.laws`), whose *type* selects the
+law's compiled feedback (:mod:`prr_experiments.control.registry`). ``ControllerState`` is what
+the controller remembers between samples (updated in place; every run starts from a fresh
+one), with ``work``, scratch arrays each step overwrites; ``ControlSignals`` is one sample's
+output. All vectors over the legs have shape (3,), over the parameters ``theta`` shape (n,):
+n = 6 (``PARAMETER_NAMES``), or 12 when an adaptive controller also estimates per-leg friction
 (``ESTIMABLE_PARAMETER_NAMES``); every (6,) below is (n,) then, every (3, 6) is (3, n).
 """
 
@@ -20,14 +22,6 @@ import numpy as np
 from prr_experiments.robot.records import Geometry, StateTerms
 
 
-class ControlLaw(IntEnum):
-    """Which control law a controller runs (SPEC 5)."""
-
-    PD = 0  # joint-space PD with nominal feedforward
-    AS_PRINTED = 1  # A-S, eqs. 10-12 as printed (plain adaptive: Gamma = 0)
-    AS_LYAPUNOV = 2  # A-S with e* = e + Gamma int(eps) (docs/controllers.md)
-
-
 class EstimatorMode(IntEnum):
     """Parameter adaptation (SPEC 5.3)."""
 
@@ -37,13 +31,6 @@ class EstimatorMode(IntEnum):
     ORACLE = 3  # prediction error from the true parameters: simulation only
 
 
-class AccelerationEstimate(IntEnum):
-    """The joint acceleration in ``u_dot`` of the printed A-S law (SPEC 5.2)."""
-
-    DESIRED = 0  # q_ddot taken as q_d_ddot (error accelerations zero)
-    FILTERED_DIFFERENCE = 1  # filtered backward difference of the measured q_dot
-
-
 class ControlStatus(IntEnum):
     """Outcome of one controller step."""
 
@@ -51,26 +38,6 @@ class ControlStatus(IntEnum):
     FK_FAILED = 1  # the controller's forward kinematics did not converge
     REFERENCE_UNREACHABLE = 2
     SINGULAR = 3  # J_P singular at the controller's pose estimate
-
-
-class PDGains(NamedTuple):
-    """Joint-space PD (diagonal gains)."""
-
-    K_p: np.ndarray  # N/m
-    K_d: np.ndarray  # N s/m
-    feedforward: bool  # add the nominal inverse dynamics of the reference
-
-
-class SyncGains(NamedTuple):
-    """Adaptive synchronization gains (diagonals; paper eqs. 8-15)."""
-
-    K_r: np.ndarray  # N s/m, on the sliding variable r
-    K_e: np.ndarray  # N/m, on the coupled error e*
-    Gamma: np.ndarray  # s, weight of the synchronization error in e*
-    Lambda: np.ndarray  # 1/s, in the reference velocity u
-    K_C: np.ndarray  # coupling gain of eps (dimensionless)
-    acceleration_estimate: int  # AccelerationEstimate
-    acceleration_filter_rate: float  # rad/s, FILTERED_DIFFERENCE only
 
 
 class EstimatorParams(NamedTuple):
@@ -90,59 +57,69 @@ class ControllerParams(NamedTuple):
     """Everything a controller step reads and never writes.
 
     ``geometry`` and ``theta_nominal`` are the controller's *model* of the robot; it never sees
-    the plant's. ``pd`` is read by the PD law only, ``sync`` and ``estimator`` by the A-S laws.
+    the plant's. ``law`` is the control law's record (its gains and options); ``estimator`` is
+    read by the adaptive laws (``mode`` NONE for the others).
     """
 
-    law: int  # ControlLaw
+    law: NamedTuple  # a law record of prr_experiments.control.laws (PDLaw, PrintedASLaw, ...)
     period: float  # control period T (s)
     transmission_ratio: float  # 2 pi / l: F_a = ratio * tau (rad/m)
     torque_limit: np.ndarray  # (3,) N*m, inf for none
     fk_tolerance: float  # Newton tolerance of the forward kinematics (m)
     geometry: Geometry
     theta_nominal: np.ndarray  # (6,)
-    pd: PDGains
-    sync: SyncGains
     estimator: EstimatorParams
 
 
 class EstimatorState(NamedTuple):
-    """What the estimator keeps between samples (filters act on (3, 6) regressors)."""
+    """What the estimator remembers between samples (filters act on (3, 6) regressors)."""
 
     theta_hat: np.ndarray  # (6,)
-    gain: np.ndarray  # (6, 6) P
+    adaptation_gain: np.ndarray  # (6, 6) P
     norm_vector: np.ndarray  # (6,) power-iteration vector for ||P||
     filtered_momentum: np.ndarray  # F[Y_H]
-    filtered_transpose: np.ndarray  # F[Y_T]
+    filtered_coriolis: np.ndarray  # F[Y_T]
     filtered_friction: np.ndarray  # F[Y_v]
     previous_momentum: np.ndarray  # Y_H at the previous sample (trapezoidal filter input)
-    previous_transpose: np.ndarray  # Y_T at the previous sample
+    previous_coriolis: np.ndarray  # Y_T at the previous sample
     previous_friction: np.ndarray  # Y_v at the previous sample
     filtered_force: np.ndarray  # (3,) F[F_a]
-    # Work arrays each update refills (so that it allocates none): this sample's (3, n)
-    # regressors Y_H, Y_T, Y_v and W, and the (n, 3) and (n, n) products of the gain update.
-    momentum: np.ndarray
-    transpose: np.ndarray
-    friction: np.ndarray
-    prediction: np.ndarray
-    gain_regressor: np.ndarray  # P W^T (n, 3)
+
+
+class EstimatorWork(NamedTuple):
+    """Scratch arrays each estimator update overwrites (so that it allocates none); their
+    contents mean nothing between samples."""
+
+    momentum: np.ndarray  # (3, n) this sample's Y_H (H q_dot = Y_H theta)
+    coriolis: np.ndarray  # (3, n) Y_T (C^T q_dot = Y_T theta)
+    friction: np.ndarray  # (3, n) Y_v (F_v q_dot = Y_v theta)
+    prediction: np.ndarray  # (3, n) W
+    gain_regressor: np.ndarray  # (n, 3) P W^T
     correction: np.ndarray  # (n, n)
 
 
+class ControllerWork(NamedTuple):
+    """Scratch arrays each step overwrites (kept so that a step allocates none of them)."""
+
+    desired_terms: StateTerms  # the terms at the reference (X_d, X_d_dot)
+    measured_terms: StateTerms  # the terms at the measured (X_hat, X_hat_dot)
+    regressor: np.ndarray  # (3, n) this sample's Y(q, q_dot, u, u_dot)
+    estimator: EstimatorWork
+
+
 class ControllerState(NamedTuple):
-    """What a controller keeps between samples; every run starts from a fresh one."""
+    """What a controller remembers between samples; every run starts from a fresh one.
+
+    ``law`` is the law's own memory record (an integral, a filter; an empty record for a law
+    without memory); ``work`` is scratch space, not memory.
+    """
 
     samples: np.ndarray  # (1,) int64: samples computed so far
     pose_estimate: np.ndarray  # its own forward-kinematics pose (warm start)
     applied_force: np.ndarray  # F_a commanded at the last sample (N)
-    sync_integral: np.ndarray  # AS_LYAPUNOV: sigma, the integral of eps
-    previous_q_dot: np.ndarray  # FILTERED_DIFFERENCE: the last measured q_dot
-    acceleration_estimate: np.ndarray  # FILTERED_DIFFERENCE: filtered q_ddot estimate
+    law: NamedTuple
     estimator: EstimatorState
-    # Work arrays each step refills (kept here so that a step allocates none of them): the
-    # terms at the reference (X_d, X_d_dot) and at the measured (X_hat, X_hat_dot).
-    desired_terms: StateTerms
-    measured_terms: StateTerms
-    regressor: np.ndarray  # (3, n) this sample's Y(q, q_dot, u, u_dot)
+    work: ControllerWork
 
 
 class ReferenceSample(NamedTuple):
@@ -156,12 +133,14 @@ class ReferenceSample(NamedTuple):
 class JointMotion(NamedTuple):
     """The joint-space motion one sample's control law works on (each (3,) unless noted)."""
 
+    q: np.ndarray  # measured q (m)
     q_dot: np.ndarray  # measured q_dot (m/s)
     q_d_dot: np.ndarray  # desired q_dot
     q_d_ddot: np.ndarray  # desired q_ddot (m/s^2)
     tracking: np.ndarray  # e = q - q_d (m)
     tracking_rate: np.ndarray  # e_dot
-    synchronization: np.ndarray  # eps (eq. 8)
+    desired_rate_mapped: np.ndarray  # J_P(X_hat) X_d_dot: the desired platform rate in joints
+    pose_rate: np.ndarray  # X_hat_dot = J_P^-1 q_dot, the controller's platform rate
     jacobian: np.ndarray  # (3, 3) J_P at the controller's pose estimate
     jacobian_rate: np.ndarray  # (3, 3) its rate
 

@@ -189,7 +189,7 @@ def control_sample(k, plant, plant_state, joint_state, sensor, params, state, re
         return failed, PlantDetail.NONE, control, -1
     for j in range(state.estimator.theta_hat.shape[0]):
         log.theta_hat[k, j] = state.estimator.theta_hat[j]
-        log.gain_diagonal[k, j] = state.estimator.gain[j, j]
+        log.gain_diagonal[k, j] = state.estimator.adaptation_gain[j, j]
     return RunStatus.COMPLETED, PlantDetail.NONE, ControlStatus.OK, -1
 
 

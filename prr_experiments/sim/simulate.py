@@ -6,7 +6,7 @@ import numba
 from numba.typed import List
 
 from prr_experiments.control import Controller
-from prr_experiments.control.controllers import CONTROL_STATUS_TEXT
+from prr_experiments.control.controller import CONTROL_STATUS_TEXT
 from prr_experiments.control.records import ControlStatus
 from prr_experiments.robot import PRRRobot
 from prr_experiments.sim import loop

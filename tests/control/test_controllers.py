@@ -304,7 +304,7 @@ def test_unexcited_parameter_gets_a_bounded_initial_gain(robot):
     """A circle at constant orientation hardly excites the platform inertia (column RMS 5e-14):
     its P(0) is bounded by the excitation floor, and velocity noise no longer throws the
     estimate off (before the floor the run left the workspace at 0.2 ms)."""
-    from prr_experiments.control.controllers import (
+    from prr_experiments.control.excitation import (
         UNEXCITED_FRACTION,
         excitation_floor,
         regressor_column_rms,
@@ -327,7 +327,7 @@ def test_unexcited_parameter_gets_a_bounded_initial_gain(robot):
 
 def _feedback(controller, signals):
     """The feedback part of a sample's force, ``-K_r r - K_e e*`` (N)."""
-    sync = controller.params.sync
+    sync = controller.params.law.gains
     return -sync.K_r * signals.sliding_variable - sync.K_e * signals.coupled_error
 
 
@@ -343,9 +343,9 @@ def test_matched_adaptive_has_the_e_dot_and_e_feedback_of_as(robot, moving):
     synchronized = as_controller(robot, estimator=off, **gains)
     matched = adaptive_matched_controller(robot, estimator=off, **gains)
     expected = matched_adaptive_gains(**gains)
-    np.testing.assert_array_equal(matched.params.sync.K_r, expected["K_r"])
-    np.testing.assert_array_equal(matched.params.sync.Lambda, expected["Lambda"])
-    np.testing.assert_array_equal(matched.params.sync.Gamma, np.zeros(3))
+    np.testing.assert_array_equal(matched.params.law.gains.K_r, expected["K_r"])
+    np.testing.assert_array_equal(matched.params.law.gains.Lambda, expected["Lambda"])
+    np.testing.assert_array_equal(matched.params.law.gains.Gamma, np.zeros(3))
     compared = 0
     for _ in range(50):
         pose_d = np.array([0.02, 0.01, np.deg2rad(30)]) + rng.uniform(-1, 1, 3) * [0.01, 0.01, 0.3]

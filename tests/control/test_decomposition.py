@@ -53,7 +53,7 @@ def test_parts_sum_to_the_logged_feedback_and_force(robot, case):
     references = reference_samples(tr.paper(), sample_times(0.03, 10_000.0))
     controller = as_controller(robot, references=references, **CASES[case])
     result, parts = _run(robot, controller)
-    sync = controller.params.sync
+    sync = controller.params.law.gains
     logged = -sync.K_r * result.sliding_variable - sync.K_e * result.coupled_error
     scale = np.max(np.abs(logged))
     np.testing.assert_allclose(parts.feedback, logged, rtol=0, atol=1e-12 * scale)
@@ -77,7 +77,7 @@ def test_plain_adaptive_has_no_coupling_and_no_model_difference(robot):
         # Its matched partner is itself: the same u, the same model term, bit for bit.
         np.testing.assert_array_equal(parts.model, parts.matched_model)
         rate_error = result.q_dot_measured - result.q_dot_desired
-        np.testing.assert_allclose(parts.velocity, -controller.params.sync.K_r * rate_error)
+        np.testing.assert_allclose(parts.velocity, -controller.params.law.gains.K_r * rate_error)
 
 
 def test_pd_and_the_lyapunov_variant_have_no_decomposition(robot):

@@ -17,10 +17,12 @@ is where the hold's delay cancels the damping of the position loop; past it the 
 The same two conditions hold with the velocity from a backward difference of the measured
 positions (the cubic of that loop has its limit at ``a = 2`` too), not with a low-passed one.
 
-Standard library only, so that :mod:`prr_experiments.search_spaces` can use it.
+Plain arithmetic on floats (no numba), so that the tuner's search space can use it.
 """
 
 from __future__ import annotations
+
+from prr_experiments.control.gains import printed_feedback_gains
 
 #: The fraction of the limit ``prr-tune`` lets the gains use (the linearization is about a
 #: small error, and near the limit the Nyquist mode is barely damped).
@@ -29,8 +31,9 @@ TUNING_MARGIN = 0.9
 
 def velocity_gain(K_r: float, K_e: float, Gamma: float, Lambda: float, K_C: float) -> float:
     """The ``e_dot`` gain of the printed A-S law, ``K_r (1 + Gamma) + (K_r Lambda + K_e) Gamma
-    K_C`` (N s/m); ``K_r`` for plain adaptive control (``Gamma = 0``)."""
-    return K_r * (1.0 + Gamma) + (K_r * Lambda + K_e) * Gamma * K_C
+    K_C`` (N s/m; :func:`~prr_experiments.control.gains.printed_feedback_gains`); ``K_r`` for
+    plain adaptive control (``Gamma = 0``)."""
+    return printed_feedback_gains(K_r, K_e, Gamma, Lambda, K_C).velocity
 
 
 def zoh_ratios(
