@@ -16,9 +16,11 @@ run: $(STAMP)
 	$(BIN)/prr-run
 
 test: $(STAMP)
+	$(BIN)/lint-imports
 	$(BIN)/python -m pytest -q -n auto --dist loadgroup
 
 lint: $(STAMP)
+	$(BIN)/lint-imports
 	$(BIN)/ruff check prr_experiments hydra_plugins tests scripts
 	$(BIN)/ruff format --check prr_experiments hydra_plugins tests scripts
 

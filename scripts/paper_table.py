@@ -9,7 +9,7 @@ from prr_experiments import PRRRobot
 from prr_experiments import trajectories as tr
 from prr_experiments.control import adaptive_controller, as_controller, pd_controller
 from prr_experiments.metrics import run_metrics
-from prr_experiments.paper import TABLE_2
+from prr_experiments.published import TABLE_2
 from prr_experiments.sim import SimSettings, reference_samples, sample_times, simulate
 
 rate = float(sys.argv[1]) if len(sys.argv) > 1 else 10_000.0

@@ -58,7 +58,12 @@ from prr_experiments.sim.effects import (
     PlantEffects,
 )
 from prr_experiments.sim.loop import run_closed_loop
-from prr_experiments.sim.plant import STATE_SIZE, new_plant_work, rates_at_into, rk4_period_into
+from prr_experiments.sim.plant_dynamics import (
+    STATE_SIZE,
+    new_plant_work,
+    rates_at_into,
+    rk4_period_into,
+)
 from prr_experiments.sim.records import PayloadSchedule, References, new_run_log
 from prr_experiments.sim.setup import plant_model, prepare_run, reference_samples, sample_times
 
@@ -271,7 +276,7 @@ def bench_mujoco_step(robot, trajectory, controller_factory) -> dict:
     try:
         import mujoco
 
-        from prr_experiments.mujoco.plant import MujocoPlant
+        from prr_experiments.sim.mujoco.plant import MujocoPlant
     except ImportError:
         return {}
     setup = prepare_run(robot, controller_factory(), trajectory, SimSettings())

@@ -25,7 +25,7 @@ from prr_experiments.config.schema import register_configs
 from prr_experiments.experiment import ExperimentOutcome, run_experiment
 from prr_experiments.io import write_figure, write_json, write_parquet
 from prr_experiments.metrics import objective_names
-from prr_experiments.paper import TABLE_2, TABLE_2_SOURCE
+from prr_experiments.published import TABLE_2, TABLE_2_SOURCE
 
 
 def register_slurm_launcher() -> None:

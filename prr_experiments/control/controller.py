@@ -28,6 +28,7 @@ from prr_experiments.control.records import (
     ReferenceSample,
     new_signals,
 )
+from prr_experiments.control.step import controller_step
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.robot.geometry import N_PARAMETERS
@@ -135,10 +136,6 @@ class Controller:
             The step could not be computed (forward kinematics failed, singular ``J_P``,
             unreachable reference).
         """
-        # Imported here: the step imports every law (the registry), and every law's factory
-        # builds a Controller.
-        from prr_experiments.control.step import controller_step
-
         reference = np.asarray(reference, dtype=float)
         sample = ReferenceSample(
             np.ascontiguousarray(reference[0:3]),

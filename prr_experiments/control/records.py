@@ -19,7 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from prr_experiments.robot.records import Geometry, StateTerms
+from prr_experiments.robot.records import GeometryRecord, StateTerms
 
 
 class EstimatorMode(IntEnum):
@@ -66,7 +66,7 @@ class ControllerParams(NamedTuple):
     transmission_ratio: float  # 2 pi / l: F_a = ratio * tau (rad/m)
     torque_limit: np.ndarray  # (3,) N*m, inf for none
     fk_tolerance: float  # Newton tolerance of the forward kinematics (m)
-    geometry: Geometry
+    geometry: GeometryRecord
     theta_nominal: np.ndarray  # (6,)
     estimator: EstimatorParams
 

@@ -1,4 +1,4 @@
-"""The control laws, one line each: a law's record type and its compiled feedback.
+"""The control laws' registry: a law's record type and its compiled feedback.
 
 :func:`law_feedback` is what the compiled step calls; numba replaces it, when it compiles a
 step for a controller, by the feedback of the law whose record that controller's
@@ -6,6 +6,10 @@ step for a controller, by the feedback of the law whose record that controller's
 it runs, and adding a law changes neither the step nor the loop). Every feedback has the
 signature ``feedback(params, state, reference, motion, signals) -> force`` (slider forces
 before saturation, N, (3,)) and writes the sample's ``eps``, ``e*`` and ``r`` into ``signals``.
+
+A law module registers its feedback with :func:`register_law`; the package
+:mod:`prr_experiments.control.laws` imports every law module (one line a law), so a controller's
+law is registered before any step is compiled for it.
 """
 
 from __future__ import annotations
@@ -13,14 +17,18 @@ from __future__ import annotations
 from numba.core.errors import TypingError
 from numba.extending import overload
 
-from prr_experiments.control.laws import as_lyapunov, as_printed, pd
-
 #: Law record type -> its compiled feedback.
-LAWS = {
-    pd.PDLaw: pd.feedback,
-    as_printed.PrintedASLaw: as_printed.feedback,
-    as_lyapunov.LyapunovASLaw: as_lyapunov.feedback,
-}
+LAWS: dict[type, object] = {}
+
+
+def register_law(record_type: type):
+    """Decorator: ``feedback`` (a compiled function) is the law of ``record_type``."""
+
+    def register(feedback):
+        LAWS[record_type] = feedback
+        return feedback
+
+    return register
 
 
 def law_feedback(params, state, reference, motion, signals):

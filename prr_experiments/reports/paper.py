@@ -19,8 +19,8 @@ import pandas as pd
 
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.io import write_atomic, write_figure, write_json
-from prr_experiments.paper import TABLE_2
 from prr_experiments.plotting import pose_error_figure, pose_figure, torque_figure
+from prr_experiments.published import TABLE_2
 from prr_experiments.reports.animation import GIF_NAME, magnification, write_animation
 from prr_experiments.reports.render import Figure, Section, render_html, render_markdown
 

@@ -1,7 +1,7 @@
 """Geometry and inertial parameters of the P-R-R manipulator (SPEC 3.1, 3.3).
 
 Everything here is plain data. :class:`RobotGeometry` gives the compiled kinematics its
-:class:`~prr_experiments.robot.records.Geometry` record (:meth:`RobotGeometry.record`).
+:class:`~prr_experiments.robot.records.GeometryRecord` (:meth:`RobotGeometry.record`).
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from prr_experiments.robot.records import Geometry
+from prr_experiments.robot.records import GeometryRecord
 
 #: Order of the entries of the parameter vector ``theta`` (SPEC 3.4).
 PARAMETER_NAMES = (
@@ -145,9 +145,9 @@ class RobotGeometry:
         """Mean distance of the platform joints from the mass centre (m), a length scale."""
         return float(np.mean(np.linalg.norm(self.platform_joints, axis=1)))
 
-    def record(self) -> Geometry:
-        """The :class:`~prr_experiments.robot.records.Geometry` the compiled core takes."""
-        return Geometry(
+    def record(self) -> GeometryRecord:
+        """The :class:`~prr_experiments.robot.records.GeometryRecord` the compiled core takes."""
+        return GeometryRecord(
             np.ascontiguousarray(self.guide_points),
             np.ascontiguousarray(self.guide_directions),
             np.ascontiguousarray(self.platform_joints),

@@ -1,7 +1,8 @@
 """Closed-form kinematics of the P-R-R manipulator (SPEC 3.2), compiled with numba.
 
-Every function is a pure function of the robot's :class:`~prr_experiments.robot.records.Geometry`
-record and float arrays, written for numba's nopython mode. Notation (per leg i):
+Every function is a pure function of the robot's
+:class:`~prr_experiments.robot.records.GeometryRecord` and float arrays, written for numba's
+nopython mode. Notation (per leg i):
 
 * ``c_i = R(phi) b_i``: platform joint relative to the mass centre, fixed frame;
 * ``B_i = P + c_i``; ``A_i = g_i + rho_i u_i``; ``d_i = B_i - A_i`` with ``|d_i| = L``;
@@ -39,13 +40,26 @@ def _joint_offset(joints, leg, cos_phi, sin_phi):
 
 
 @jit(inline=True)
+def _link_vector(points, directions, joints, leg, pose, rho, cos_phi, sin_phi):
+    """Leg ``leg``'s link vector ``d = B - A`` for the platform at ``pose`` and the slider at
+    ``rho``: ``(cx, cy, ux, uy, dx, dy)``, with ``c`` the platform joint's offset from the mass
+    centre (fixed frame) and ``u`` the guide's direction."""
+    cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
+    ux = directions[leg, 0]
+    uy = directions[leg, 1]
+    dx = pose[0] + cx - points[leg, 0] - rho * ux
+    dy = pose[1] + cy - points[leg, 1] - rho * uy
+    return cx, cy, ux, uy, dx, dy
+
+
+@jit(inline=True)
 def inverse_kinematics_into(geometry, pose, q_out):
     """Slider positions of a platform pose, written into ``q_out``.
 
     Parameters
     ----------
-    geometry : Geometry
-        The robot's geometry record (:class:`prr_experiments.robot.records.Geometry`).
+    geometry : GeometryRecord
+        The robot's geometry record (:class:`prr_experiments.robot.records.GeometryRecord`).
     pose : ndarray, shape (3,)
         ``X = (x, y, phi)`` (m, m, rad).
     q_out : ndarray, shape (3,)
@@ -97,11 +111,9 @@ def leg_terms_into(geometry, pose, q, direct_rows, deltas):
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     for leg in range(3):
-        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
-        ux = directions[leg, 0]
-        uy = directions[leg, 1]
-        dx = pose[0] + cx - points[leg, 0] - q[leg] * ux
-        dy = pose[1] + cy - points[leg, 1] - q[leg] * uy
+        cx, cy, ux, uy, dx, dy = _link_vector(
+            points, directions, joints, leg, pose, q[leg], cos_phi, sin_phi
+        )
         direct_rows[leg, 0] = dx
         direct_rows[leg, 1] = dy
         # d . (E c) with E the 90-degree rotation: E c = (-cy, cx).
@@ -201,13 +213,11 @@ def velocity_maps_into(
     inv_length_sq = 1.0 / (link_length * link_length)
     min_ratio = np.inf
     for leg in range(3):
-        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
-        ux = directions[leg, 0]
-        uy = directions[leg, 1]
+        cx, cy, ux, uy, dx, dy = _link_vector(
+            points, directions, joints, leg, pose, q[leg], cos_phi, sin_phi
+        )
         ecx = -cy
         ecy = cx
-        dx = pose[0] + cx - points[leg, 0] - q[leg] * ux
-        dy = pose[1] + cy - points[leg, 1] - q[leg] * uy
         delta = dx * ux + dy * uy
         if abs(delta) < abs(min_ratio) * link_length:
             min_ratio = delta / link_length
@@ -336,11 +346,9 @@ def jacobian_into(geometry, pose, q, jac):
     sin_phi = math.sin(pose[2])
     smallest = np.inf
     for leg in range(3):
-        cx, cy = _joint_offset(joints, leg, cos_phi, sin_phi)
-        ux = directions[leg, 0]
-        uy = directions[leg, 1]
-        dx = pose[0] + cx - points[leg, 0] - q[leg] * ux
-        dy = pose[1] + cy - points[leg, 1] - q[leg] * uy
+        cx, cy, ux, uy, dx, dy = _link_vector(
+            points, directions, joints, leg, pose, q[leg], cos_phi, sin_phi
+        )
         delta = dx * ux + dy * uy
         smallest = min(smallest, abs(delta) / geometry.link_length)
         jac[leg, 0] = dx / delta

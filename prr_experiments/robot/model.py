@@ -23,7 +23,7 @@ from prr_experiments.robot.errors import (
 )
 from prr_experiments.robot.geometry import RobotGeometry, RobotParameters
 from prr_experiments.robot.kinematics import FK_MAX_ITERATIONS
-from prr_experiments.robot.records import Geometry
+from prr_experiments.robot.records import GeometryRecord
 
 #: Newton tolerance of the forward kinematics on slider positions (m).
 FK_TOLERANCE = 1e-12
@@ -86,8 +86,8 @@ class PRRRobot:
         return self.parameters.theta()
 
     @property
-    def geometry_record(self) -> Geometry:
-        """The :class:`~prr_experiments.robot.records.Geometry` record the compiled core takes."""
+    def geometry_record(self) -> GeometryRecord:
+        """The :class:`~prr_experiments.robot.records.GeometryRecord` the compiled core takes."""
         return self._record
 
     @property

@@ -1,7 +1,7 @@
 """Named records of the compiled robot model: what the kinematics and dynamics read and fill.
 
 Both are ``NamedTuple``s of float arrays and scalars, which numba compiles (and caches) like
-structs: a compiled function takes one ``Geometry`` instead of an offset table, and one
+structs: a compiled function takes one ``GeometryRecord`` instead of an offset table, and one
 ``StateTerms`` instead of a positional tuple of nine work arrays.
 """
 
@@ -15,7 +15,7 @@ import numpy as np
 N_INERTIAL = 5
 
 
-class Geometry(NamedTuple):
+class GeometryRecord(NamedTuple):
     """The robot's geometry as the compiled core reads it (SI units).
 
     Build it with :meth:`prr_experiments.robot.RobotGeometry.record`, which checks and

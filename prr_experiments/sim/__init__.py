@@ -3,7 +3,7 @@
 Friendly layer: :func:`simulate` (= :func:`execute` of :func:`prepare_run`), the settings
 dataclasses and :class:`SimulationResult`. Compiled layer: the records of
 :mod:`~prr_experiments.sim.records` and the loop of :mod:`~prr_experiments.sim.loop`; the
-Python-stepped plants (scipy, MuJoCo) in :mod:`~prr_experiments.sim.plants`.
+Python-stepped plants (scipy, MuJoCo) in :mod:`~prr_experiments.sim.stepped_plants`.
 """
 
 from prr_experiments.sim.result import SimulationResult

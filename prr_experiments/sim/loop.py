@@ -4,7 +4,7 @@ At each sample ``t_k = k T``: check the plant's state (run statuses), measure (s
 run the controller (:func:`~prr_experiments.control.step.controller_step`, which sees only the
 reference and the measurements), log, then integrate the plant over one period with the force
 held (zero-order hold) by ``substeps`` fixed RK4 steps. :func:`control_sample` is shared with
-the Python-stepped loop of :mod:`prr_experiments.sim.plants` (scipy and MuJoCo plants).
+the Python-stepped loop of :mod:`prr_experiments.sim.stepped_plants` (scipy and MuJoCo plants).
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import numpy as np
 from numba import prange
 
 from prr_experiments._jit import jit
+from prr_experiments.control.filters import backward_difference, low_pass
 from prr_experiments.control.records import ControlSignals, ControlStatus, ReferenceSample
 from prr_experiments.control.step import controller_step
 from prr_experiments.robot.kinematics import (
@@ -25,7 +26,7 @@ from prr_experiments.robot.kinematics import (
     platform_conditioning,
 )
 from prr_experiments.robot.linalg import mat_vec
-from prr_experiments.sim.plant import (
+from prr_experiments.sim.plant_dynamics import (
     command_motors,
     friction_into,
     new_plant_work,
@@ -100,10 +101,10 @@ def measure(sensor, k, period, q_true, q_dot_true, previous_q, previous_q_dot, q
         if source == VelocitySource.EXACT:
             q_dot_out[leg] = q_dot_true[leg] + sensor.velocity_noise[k, leg]
         else:
-            raw = 0.0 if k == 0 else (value - previous_q[leg]) / period
+            raw = backward_difference(value, previous_q[leg], period, k == 0)
             if source == VelocitySource.FILTERED_DIFFERENCE:
                 last = 0.0 if k == 0 else previous_q_dot[leg]
-                raw = alpha * last + (1.0 - alpha) * raw
+                raw = low_pass(last, raw, alpha)
             q_dot_out[leg] = raw
 
 

@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from prr_experiments.control.records import ControlSignals
-from prr_experiments.robot.records import Geometry
+from prr_experiments.robot.records import GeometryRecord
 
 
 class RunStatus(IntEnum):
@@ -111,7 +111,7 @@ class PlantModel(NamedTuple):
     """What the compiled plant needs: its geometry, true parameters, friction, external
     forces, actuators and the health limits of the run statuses."""
 
-    geometry: Geometry
+    geometry: GeometryRecord
     payload: PayloadSchedule
     friction: FrictionModel
     disturbance: Disturbance

@@ -27,7 +27,7 @@ from prr_experiments.sim.effects import (
     friction_model,
 )
 from prr_experiments.sim.loop import first_bad_pose
-from prr_experiments.sim.plant import STATE_SIZE
+from prr_experiments.sim.plant_dynamics import STATE_SIZE
 from prr_experiments.sim.records import (
     FrictionLaw,
     HealthLimits,

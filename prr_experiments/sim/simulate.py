@@ -11,7 +11,6 @@ from prr_experiments.control.records import ControlStatus
 from prr_experiments.robot import PRRRobot
 from prr_experiments.sim import loop
 from prr_experiments.sim.effects import PlantEffects
-from prr_experiments.sim.plants import ModelPlant, ScipyPlant, run_stepped_loop
 from prr_experiments.sim.records import LoopOutcome, RunStatus, new_run_log
 from prr_experiments.sim.result import SimulationResult
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
@@ -23,6 +22,7 @@ from prr_experiments.sim.setup import (
     true_parameter_series,
     true_parameters,
 )
+from prr_experiments.sim.stepped_plants import ModelPlant, ScipyPlant, run_stepped_loop
 
 
 def simulate(
@@ -66,13 +66,13 @@ def simulate(
 
 
 def make_plant(setup: RunSetup, replicate: Replicate | None = None):
-    """The :class:`~prr_experiments.sim.plants.Plant` of ``setup.settings`` (``plant`` and
+    """The :class:`~prr_experiments.sim.stepped_plants.Plant` of ``setup.settings`` (``plant`` and
     ``integrator``) for ``replicate`` (default the first)."""
     settings = setup.settings
     period = settings.control_period
     model = (replicate or setup.replicates[0]).plant
     if settings.plant == "mujoco":
-        from prr_experiments.mujoco.plant import MujocoPlant
+        from prr_experiments.sim.mujoco.plant import MujocoPlant
 
         return MujocoPlant(setup.robot, model, setup.initial_state, period)
     if settings.integrator == "scipy":

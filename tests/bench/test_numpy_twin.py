@@ -15,7 +15,7 @@ from prr_experiments.sim import (
     sample_times,
     simulate,
 )
-from prr_experiments.sim.plant import STATE_SIZE, new_plant_work, rates_at_into
+from prr_experiments.sim.plant_dynamics import STATE_SIZE, new_plant_work, rates_at_into
 from prr_experiments.sim.records import PayloadSchedule
 from prr_experiments.sim.setup import plant_model
 from tests.conftest import pose_rates, workspace_poses

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from prr_experiments.experiment import load_config, run_experiment
-from prr_experiments.paper import TABLE_2
+from prr_experiments.published import TABLE_2
 from tests.cli.conftest import BIN
 
 

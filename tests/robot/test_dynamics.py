@@ -3,7 +3,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from prr_experiments.robot import PRRRobot, RobotParameters
-from prr_experiments.robot.dynamics import mass_and_bias_into, new_state_terms, state_terms_into
+from prr_experiments.robot.dynamics import new_state_terms, state_terms_into
+from prr_experiments.robot.fused_dynamics import mass_and_bias_into
 from tests.conftest import pose_rates, workspace_poses
 from tests.robot.independent_geometry import body_positions
 

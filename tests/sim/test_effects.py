@@ -20,9 +20,9 @@ from prr_experiments.sim.effects import (
     PlantEffects,
     friction_model,
 )
-from prr_experiments.sim.plant import friction_into
-from prr_experiments.sim.plants import ModelPlant
+from prr_experiments.sim.plant_dynamics import friction_into
 from prr_experiments.sim.setup import payload_schedule, plant_model
+from prr_experiments.sim.stepped_plants import ModelPlant
 
 PERIOD = 1e-4
 FRICTIONS = {

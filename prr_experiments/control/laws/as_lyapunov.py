@@ -13,6 +13,7 @@ from prr_experiments.control.laws.adaptive import (
     adaptive_force,
     synchronization_error_into,
 )
+from prr_experiments.control.registry import register_law
 from prr_experiments.robot.linalg import mat_vec
 
 
@@ -32,6 +33,7 @@ class LyapunovASLaw(NamedTuple):
         return SyncIntegral(np.zeros(3))
 
 
+@register_law(LyapunovASLaw)
 @jit(inline=True)
 def feedback(params, state, reference, motion, signals):
     """The Lyapunov A-S law's slider forces (N, (3,)).

@@ -21,6 +21,7 @@ from prr_experiments.control.laws.adaptive import (
     adaptive_force,
     synchronization_error_into,
 )
+from prr_experiments.control.registry import register_law
 
 
 class AccelerationEstimate(IntEnum):
@@ -88,6 +89,7 @@ def filtered_acceleration(law, memory, period, first, q_dot):
     return estimate
 
 
+@register_law(PrintedASLaw)
 @jit(inline=True)
 def feedback(params, state, reference, motion, signals):
     """The printed A-S law's slider forces (N, (3,))."""

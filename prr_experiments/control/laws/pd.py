@@ -12,6 +12,7 @@ from prr_experiments.control.assembly import controller_params, nominal_theta
 from prr_experiments.control.controller import Controller
 from prr_experiments.control.estimator_settings import unused_estimator
 from prr_experiments.control.gains import per_leg
+from prr_experiments.control.registry import register_law
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.dynamics import inertia_basis_into, slider_force_into
 
@@ -32,6 +33,7 @@ class PDMemory(NamedTuple):
     """PD remembers nothing between samples."""
 
 
+@register_law(PDLaw)
 @jit(inline=True)
 def feedback(params, state, reference, motion, signals):
     """Slider forces of joint-space PD; ``e*`` is logged as ``e``, ``r`` as 0 and ``eps`` with

@@ -5,8 +5,8 @@ The integration state is ``(X, X_dot, z)``, shape (9,), with ``z`` the LuGre bri
 deflection of each leg. Over one control period the motors follow a first-order response
 from the force they had at the period's start toward the held target
 (:func:`motor_force_into`, exact for a held command); the disturbance is held over the period.
-Both integrators (fixed-step RK4 here, DOP853 in :mod:`prr_experiments.sim.plants`) integrate
-the same right-hand side, :func:`rates_at_into`.
+Both integrators (fixed-step RK4 here, DOP853 in :mod:`prr_experiments.sim.stepped_plants`)
+integrate the same right-hand side, :func:`rates_at_into`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from prr_experiments._jit import jit
-from prr_experiments.robot.dynamics import mass_and_bias_into
+from prr_experiments.robot.fused_dynamics import mass_and_bias_into
 from prr_experiments.robot.kinematics import STATUS_GUIDE_SINGULAR, STATUS_OK, inverse3_into
 from prr_experiments.sim.records import FrictionLaw, PlantWork
 

@@ -8,9 +8,9 @@ mujoco = pytest.importorskip("mujoco")
 
 from prr_experiments import trajectories as tr  # noqa: E402
 from prr_experiments.control import EstimatorSettings, as_controller  # noqa: E402
-from prr_experiments.mujoco.mjcf import build_mjcf, joint_state  # noqa: E402
 from prr_experiments.robot import PRRRobot, RobotParameters  # noqa: E402
 from prr_experiments.sim import PayloadSettings, SimSettings, simulate  # noqa: E402
+from prr_experiments.sim.mujoco.mjcf import build_mjcf, joint_state  # noqa: E402
 
 
 def _random_states(count, seed=0):

@@ -5,7 +5,7 @@ One MuJoCo step per control period with MuJoCo's RK4 (Euler and implicitfast lag
 time constant of two steps, ``solimp`` 0.9999. The controller measures MuJoCo's own slider
 joint state (through the same sensor model); our kinematics only check the run's health
 (workspace, singularities). The largest loop-closure residual is reported as a health
-metric. The loop itself is :func:`prr_experiments.sim.plants.run_stepped_loop`, shared with
+metric. The loop itself is :func:`prr_experiments.sim.stepped_plants.run_stepped_loop`, shared with
 the scipy reference plant.
 """
 
@@ -15,8 +15,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from prr_experiments.mujoco.mjcf import build_mjcf, joint_state
 from prr_experiments.robot import PRRRobot
+from prr_experiments.sim.mujoco.mjcf import build_mjcf, joint_state
 from prr_experiments.sim.records import PlantModel
 
 try:
@@ -32,7 +32,7 @@ TIME_CONSTANT_STEPS = 2.0
 
 class MujocoPlant:
     """A MuJoCo model of ``robot`` stepping once per control period (a
-    :class:`~prr_experiments.sim.plants.Plant`).
+    :class:`~prr_experiments.sim.stepped_plants.Plant`).
 
     Parameters
     ----------

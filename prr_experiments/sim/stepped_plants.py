@@ -5,7 +5,7 @@ and ``advance(k, force)`` holding the slider forces ``force`` (N) over the perio
 sample ``k``. Three implement it: :class:`ModelPlant` (our compiled model, fixed-step RK4: the
 same arithmetic as the compiled loop, which is its fast path), :class:`ScipyPlant` (our model
 integrated by DOP853, the reference integrator) and
-:class:`prr_experiments.mujoco.plant.MujocoPlant` (the same mechanism built in MuJoCo). Each
+:class:`prr_experiments.sim.mujoco.plant.MujocoPlant` (the same mechanism built in MuJoCo). Each
 takes the run's :class:`~prr_experiments.sim.records.PayloadSchedule`.
 :func:`run_stepped_loop` runs any of them through the same compiled
 :func:`~prr_experiments.sim.loop.control_sample` as the compiled loop.
@@ -22,7 +22,7 @@ from scipy.integrate import solve_ivp
 from prr_experiments.control.records import ControlStatus
 from prr_experiments.robot.kinematics import STATUS_OK
 from prr_experiments.sim.loop import control_sample, joint_state_into, theta_at
-from prr_experiments.sim.plant import (
+from prr_experiments.sim.plant_dynamics import (
     STATE_SIZE,
     command_motors,
     new_plant_work,

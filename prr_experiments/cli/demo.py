@@ -1,6 +1,6 @@
 """Model demo: the paper's start and end poses and the peak motor torque of its move.
 
-Run as ``prr-demo`` (or ``python -m prr_experiments.demo``). Pure model: inverse kinematics at
+Run as ``prr-demo`` (or ``python -m prr_experiments.cli.demo``). Pure model: inverse kinematics at
 the two poses and inverse dynamics along the paper's 20 ms move (50-degree reading, SPEC 4),
 sampled every ``dt`` seconds.
 """
@@ -11,11 +11,9 @@ import argparse
 
 import numpy as np
 
-from prr_experiments.paper import TABLE_2
+from prr_experiments.published import TABLE_2
 from prr_experiments.robot import PRRRobot
 from prr_experiments.trajectories import paper
-
-#: Paper Table 2, "Maximum torque" (N*m), from the closed-loop A-S simulation.
 
 
 def move_torques(robot: PRRRobot, trajectory, dt: float = 1e-5):
