@@ -73,6 +73,25 @@ class FeedbackParts(NamedTuple):
         return self.model - self.matched_model
 
 
+@jit(inline=True)
+def _model_terms_into(measured, references_per_law, coulomb_velocity, theta, regressor, out):
+    """``Y(q, q_dot, u, u_dot) theta`` with A-S's ``(u, u_dot)`` (rows 0-1 of
+    ``references_per_law``) into ``out[0]`` and with the matched adaptive ``(u', u_dot')``
+    (rows 2-3) into ``out[1]`` (N, (3,) each)."""
+    count = theta.shape[0]
+    for which in range(2):
+        rate = references_per_law[2 * which]
+        accel_ref = references_per_law[2 * which + 1]
+        regressor_into(measured, rate, accel_ref, regressor)
+        if count > N_PARAMETERS:
+            friction_regressor_into(rate, coulomb_velocity, regressor)
+        for leg in range(3):
+            model = 0.0
+            for c in range(count):
+                model += regressor[leg, c] * theta[c]
+            out[which, leg] = model
+
+
 @jit
 def _parts_into(
     geometry, law, feedback_gains, matched_lambda, period, coulomb_velocity, logged, out
@@ -147,17 +166,8 @@ def _parts_into(
             # The matched plain adaptive controller: Gamma = 0, Lambda'.
             references_per_law[2, leg] = q_d_dot[leg] - matched_lambda[leg] * tracking
             references_per_law[3, leg] = q_d_ddot[leg] - matched_lambda[leg] * tracking_rate
-        for which in range(2):
-            rate = references_per_law[2 * which]
-            accel_ref = references_per_law[2 * which + 1]
-            regressor_into(measured, rate, accel_ref, regressor)
-            if count > N_PARAMETERS:
-                friction_regressor_into(rate, coulomb_velocity, regressor)
-            for leg in range(3):
-                model = 0.0
-                for c in range(count):
-                    model += regressor[leg, c] * theta_used[k, c]
-                out[3 + which, k, leg] = model
+        _model_terms_into(measured, references_per_law, coulomb_velocity, theta_used[k],
+                          regressor, out[3:, k])  # fmt: skip
 
 
 def feedback_parts(controller: Controller, result, references: np.ndarray) -> FeedbackParts | None:

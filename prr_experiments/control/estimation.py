@@ -110,6 +110,66 @@ def filter_regressor(filtered, previous, current, alpha):
 
 
 @jit(inline=True)
+def prediction_regressor_into(params, period, first_sample, estimate, work, terms, pose_rate,
+                              applied_force):  # fmt: skip
+    """Advance the filters by one sample and write ``W`` into ``work.prediction`` (3, n), with
+    ``W theta = F[F_a]`` for the true ``theta`` (SPEC 5.3: no acceleration needed)."""
+    count = estimate.theta_hat.shape[0]
+    alpha = math.exp(-params.filter_rate * period)
+    momentum = work.momentum
+    coriolis = work.coriolis
+    friction = work.friction
+    prediction_regressors_into(terms, pose_rate, momentum, coriolis, friction)
+    if count > N_PARAMETERS:
+        # The friction force is F_v(q_dot) = Y_v theta, with the per-leg columns at q_dot.
+        friction_regressor_into(
+            mat_vec(terms.jacobian, pose_rate), params.coulomb_velocity, friction
+        )
+    if first_sample:
+        estimate.previous_momentum[:, :] = momentum
+        estimate.previous_coriolis[:, :] = coriolis
+        estimate.previous_friction[:, :] = friction
+    filter_regressor(estimate.filtered_momentum, estimate.previous_momentum, momentum, alpha)
+    filter_regressor(estimate.filtered_coriolis, estimate.previous_coriolis, coriolis, alpha)
+    filter_regressor(estimate.filtered_friction, estimate.previous_friction, friction, alpha)
+    # The force was held over the last period, so its filter update is exact.
+    filtered_force = estimate.filtered_force
+    for r in range(3):
+        filtered_force[r] = alpha * filtered_force[r] + (1.0 - alpha) * applied_force[r]
+    prediction = work.prediction
+    for r in range(3):
+        for c in range(count):
+            prediction[r, c] = (
+                params.filter_rate * (momentum[r, c] - estimate.filtered_momentum[r, c])
+                - estimate.filtered_coriolis[r, c]
+                + estimate.filtered_friction[r, c]
+            )
+
+
+@jit(inline=True)
+def prediction_error_of(params, estimate, prediction):
+    """The prediction error ``e_1`` (3,) (N): ``W theta_hat - F[F_a]`` (composite), ``W
+    (theta_hat - theta)`` (oracle: simulation only), zero otherwise."""
+    theta_hat = estimate.theta_hat
+    count = theta_hat.shape[0]
+    prediction_error = np.zeros(3)
+    if params.mode == EstimatorMode.COMPOSITE:
+        for r in range(3):
+            total = -estimate.filtered_force[r]
+            for c in range(count):
+                total += prediction[r, c] * theta_hat[c]
+            prediction_error[r] = total
+    elif params.mode == EstimatorMode.ORACLE:
+        # Simulation only: the true parameters are known here and nowhere else.
+        for r in range(3):
+            total = 0.0
+            for c in range(count):
+                total += prediction[r, c] * (theta_hat[c] - params.theta_true[c])
+            prediction_error[r] = total
+    return prediction_error
+
+
+@jit(inline=True)
 def update_estimate(
     params, period, first_sample, estimate, work, terms, pose_rate, regressor, sliding,
     applied_force,
@@ -142,50 +202,11 @@ def update_estimate(
     theta_hat = estimate.theta_hat
     gain = estimate.adaptation_gain
     count = theta_hat.shape[0]
-    alpha = math.exp(-params.filter_rate * period)
-    momentum = work.momentum
-    coriolis = work.coriolis
-    friction = work.friction
-    prediction_regressors_into(terms, pose_rate, momentum, coriolis, friction)
-    if count > N_PARAMETERS:
-        # The friction force is F_v(q_dot) = Y_v theta, with the per-leg columns at q_dot.
-        friction_regressor_into(
-            mat_vec(terms.jacobian, pose_rate), params.coulomb_velocity, friction
-        )
-    if first_sample:
-        estimate.previous_momentum[:, :] = momentum
-        estimate.previous_coriolis[:, :] = coriolis
-        estimate.previous_friction[:, :] = friction
-    filter_regressor(estimate.filtered_momentum, estimate.previous_momentum, momentum, alpha)
-    filter_regressor(estimate.filtered_coriolis, estimate.previous_coriolis, coriolis, alpha)
-    filter_regressor(estimate.filtered_friction, estimate.previous_friction, friction, alpha)
-    # The force was held over the last period, so its filter update is exact.
-    filtered_force = estimate.filtered_force
-    for r in range(3):
-        filtered_force[r] = alpha * filtered_force[r] + (1.0 - alpha) * applied_force[r]
-    # W theta = F[F_a] for the true theta (no acceleration needed).
+    prediction_regressor_into(
+        params, period, first_sample, estimate, work, terms, pose_rate, applied_force
+    )
     prediction = work.prediction
-    for r in range(3):
-        for c in range(count):
-            prediction[r, c] = (
-                params.filter_rate * (momentum[r, c] - estimate.filtered_momentum[r, c])
-                - estimate.filtered_coriolis[r, c]
-                + estimate.filtered_friction[r, c]
-            )
-    prediction_error = np.zeros(3)
-    if params.mode == EstimatorMode.COMPOSITE:
-        for r in range(3):
-            total = -filtered_force[r]
-            for c in range(count):
-                total += prediction[r, c] * theta_hat[c]
-            prediction_error[r] = total
-    elif params.mode == EstimatorMode.ORACLE:
-        # Simulation only: the true parameters are known here and nowhere else.
-        for r in range(3):
-            total = 0.0
-            for c in range(count):
-                total += prediction[r, c] * (theta_hat[c] - params.theta_true[c])
-            prediction_error[r] = total
+    prediction_error = prediction_error_of(params, estimate, prediction)
     if params.mode == EstimatorMode.COMPOSITE or params.mode == EstimatorMode.ORACLE:
         norm = spectral_norm(gain, estimate.norm_vector)
         forgetting_rate = params.forgetting * (1.0 - norm / params.gain_bound)

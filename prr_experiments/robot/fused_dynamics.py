@@ -39,6 +39,9 @@ def mass_and_bias_into(geometry, theta, pose, pose_rate, jac_out, mass_out, bias
     Returns a kinematics status (``STATUS_OK``, ``STATUS_UNREACHABLE`` or
     ``STATUS_GUIDE_SINGULAR``).
     """
+    # One pass over the legs, kept long on purpose: the plant's right-hand side (four a
+    # period); split into calls it would pay numba's reference counting on every record field
+    # (docs/architecture.md).
     directions = geometry.guide_directions
     link_length = geometry.link_length
     inv_length_sq = 1.0 / (link_length * link_length)

@@ -203,7 +203,9 @@ def velocity_maps_into(
     Returns ``delta`` of the leg closest to a type (i) singularity divided by ``L``, signed as
     computed, so callers can check it without recomputing.
     """
-    # Record fields read once per call, not once per leg.
+    # One pass over the legs, kept long on purpose: this runs twice a control sample (state
+    # terms at the reference and at the measured pose), and numba prunes the records' reference
+    # counts only in a function that reads their fields once (docs/architecture.md).
     points, directions = geometry.guide_points, geometry.guide_directions
     joints = geometry.platform_joints
     cos_phi = math.cos(pose[2])

@@ -280,6 +280,60 @@ def _seeds(settings: SimSettings, effects: PlantEffects, replicate: int) -> dict
     }
 
 
+def _checked_controllers(controller, settings: SimSettings) -> tuple[Controller, ...]:
+    """One controller, or one per replicate, each with the settings' control period."""
+    controllers = tuple(controller) if isinstance(controller, list | tuple) else (controller,)
+    if len(controllers) not in (1, settings.replicates):
+        raise RunSetupError(
+            "sim.replicates",
+            f"{len(controllers)} controllers for sim.replicates = {settings.replicates}",
+        )
+    period = settings.control_period
+    if not math.isclose(controllers[0].control_period, period, rel_tol=1e-12):
+        raise RunSetupError(
+            "sim.control_rate",
+            f"controller period {controllers[0].control_period:g} s does not match "
+            f"sim.control_rate = {settings.control_rate:g} Hz",
+        )
+    for other in controllers[1:]:
+        if not math.isclose(other.control_period, period, rel_tol=1e-12):
+            raise RunSetupError("sim.control_rate", "the replicates' controllers differ in period")
+    return controllers
+
+
+def _initial_state(robot: PRRRobot, settings: SimSettings, reference_array) -> np.ndarray:
+    """The plant's ``(X, X_dot, z)`` at the first sample: on the reference, or at rest off it
+    by ``settings.initial_offset`` (checked)."""
+    initial_state = np.zeros(STATE_SIZE)
+    initial_state[:6] = reference_array[0, :6]
+    if any(settings.initial_offset):
+        initial_state[:3] += settings.initial_offset
+        initial_state[3:6] = 0.0  # at rest, off the reference
+        try:
+            robot.check_pose(initial_state[:3])
+        except ValueError as error:
+            raise RunSetupError(
+                "sim.initial_offset",
+                f"sim.initial_offset = {list(settings.initial_offset)} is not allowed: the plant "
+                f"would start at an unusable pose: {error}",
+            ) from error
+    return initial_state
+
+
+def _substeps(settings: SimSettings, plant: PlantModel, reference_array) -> int:
+    """RK4 steps per control period: ``sim.substeps``, or derived from the run's friction and
+    the reference's peak slider speed (:mod:`prr_experiments.sim.stepping`)."""
+    if settings.substeps is not None:
+        return int(settings.substeps)
+    speed = peak_slider_speed(
+        plant.geometry,
+        np.ascontiguousarray(reference_array[:, 0:3]),
+        np.ascontiguousarray(reference_array[:, 3:6]),
+    )
+    limit = step_limit(settings.max_step, plant.friction, speed)
+    return int(substeps_for(settings.control_period, limit))
+
+
 def prepare_run(
     robot: PRRRobot,
     controller: Controller | Sequence[Controller],
@@ -300,51 +354,23 @@ def prepare_run(
         the usable workspace (``key`` ``"trajectory"``); the initial offset starts the plant at
         an unusable pose; the MuJoCo plant cannot run the chosen effects.
     """
-    controllers = tuple(controller) if isinstance(controller, list | tuple) else (controller,)
     settings = SimSettings() if settings is None else settings
-    if len(controllers) not in (1, settings.replicates):
-        raise RunSetupError(
-            "sim.replicates",
-            f"{len(controllers)} controllers for sim.replicates = {settings.replicates}",
-        )
-    controller = controllers[0]
     payload = PayloadSettings() if payload is None else payload
     effects = IDEAL_EFFECTS if effects is None else effects
-    period = settings.control_period
     if settings.plant == "mujoco" and (problem := effects.mujoco_problem()):
         raise RunSetupError("sim.plant", f"sim.plant = 'mujoco' is not allowed with {problem}")
-    if not math.isclose(controller.control_period, period, rel_tol=1e-12):
-        raise RunSetupError(
-            "sim.control_rate",
-            f"controller period {controller.control_period:g} s does not match "
-            f"sim.control_rate = {settings.control_rate:g} Hz",
-        )
+    controllers = _checked_controllers(controller, settings)
     times = sample_times(settings.run_duration(trajectory), settings.control_rate)
     reference_array = reference_samples(trajectory, times)
     try:
         check_reference(robot, settings, times, reference_array)
     except TrajectoryError as error:
         raise UnusableTrajectoryError("trajectory", str(error)) from error
-    initial_state = np.zeros(STATE_SIZE)
-    initial_state[:6] = reference_array[0, :6]
-    if any(settings.initial_offset):
-        initial_state[:3] += settings.initial_offset
-        initial_state[3:6] = 0.0  # at rest, off the reference
-        try:
-            robot.check_pose(initial_state[:3])
-        except ValueError as error:
-            raise RunSetupError(
-                "sim.initial_offset",
-                f"sim.initial_offset = {list(settings.initial_offset)} is not allowed: the plant "
-                f"would start at an unusable pose: {error}",
-            ) from error
-    schedule = payload_schedule(robot, payload, period)
-    for other in controllers[1:]:
-        if not math.isclose(other.control_period, period, rel_tol=1e-12):
-            raise RunSetupError("sim.control_rate", "the replicates' controllers differ in period")
+    initial_state = _initial_state(robot, settings, reference_array)
+    schedule = payload_schedule(robot, payload, settings.control_period)
     replicates = []
     for index in range(settings.replicates):
-        own = controllers[index] if len(controllers) > 1 else controller
+        own = controllers[index] if len(controllers) > 1 else controllers[0]
         plant = plant_model(robot, settings, schedule, effects, times, index)
         replicates.append(
             Replicate(
@@ -357,14 +383,6 @@ def prepare_run(
             )
         )
     first = replicates[0]
-    substeps = settings.substeps
-    if substeps is None:
-        speed = peak_slider_speed(
-            robot.geometry_record,
-            np.ascontiguousarray(reference_array[:, 0:3]),
-            np.ascontiguousarray(reference_array[:, 3:6]),
-        )
-        substeps = substeps_for(period, step_limit(settings.max_step, first.plant.friction, speed))
     references = References(
         np.ascontiguousarray(reference_array[:, 0:3]),
         np.ascontiguousarray(reference_array[:, 3:6]),
@@ -372,7 +390,7 @@ def prepare_run(
     )
     return RunSetup(
         robot=robot,
-        controller=controller,
+        controller=controllers[0],
         settings=settings,
         payload=payload,
         times=times,
@@ -384,5 +402,5 @@ def prepare_run(
         initial_state=initial_state,
         effects=effects,
         replicates=tuple(replicates),
-        substeps=int(substeps),
+        substeps=_substeps(settings, first.plant, reference_array),
     )
