@@ -15,13 +15,13 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from prr_experiments.io import write_figure  # noqa: E402
-from prr_experiments.reports.analysis import (  # noqa: E402
+from prr_experiments.reports.analysis import quartiles  # noqa: E402
+from prr_experiments.reports.columns import (  # noqa: E402
     CONTROLLER_COLUMN,
     HEADLINE,
     MAX_RATIOS,
     completed,
     config_key,
-    quartiles,
 )
 from prr_experiments.reports.render import Figure  # noqa: E402
 
@@ -59,7 +59,7 @@ def plot_against(
 ) -> Figure:
     """Write ``against_<variable>.png`` into ``report_dir``.
 
-    Left: the :data:`.analysis.HEADLINE` of each controller at each value of ``variable``
+    Left: the :data:`.columns.HEADLINE` of each controller at each value of ``variable``
     over the other swept variables, median and interquartile range. Right: the A-S / plain
     adaptive ratios of the maximum errors, median and interquartile range, if ``pairs`` is
     broken down by ``variable``.
@@ -69,7 +69,7 @@ def plot_against(
     frame : pandas.DataFrame
         One row per run.
     pairs : pandas.DataFrame
-        :func:`.analysis.pair_controllers`.
+        :func:`.pairing.pair_controllers`.
     variable : str
         A ``cfg.*`` column.
     report_dir : pathlib.Path

@@ -1,15 +1,16 @@
 """The sentences of a sweep report: the main finding, the synchronization benefit, the
 controllers compared, the tuned gains (with their edge-of-range flags).
 
-Every number in a sentence is computed here from the frames of :mod:`.analysis` or from the
-``prr-tune`` results (``tuned.json``); nothing is typed in.
+Every number in a sentence is computed here from the frames of :mod:`.pairing` and
+:mod:`.analysis` or from the ``prr-tune`` results (``tuned.json``), and worded by
+:mod:`.wording`; nothing is typed in.
 """
 
 from __future__ import annotations
 
 import pandas as pd
 
-from prr_experiments.reports.analysis import (
+from prr_experiments.reports.columns import (
     CONTROLLER_COLUMN,
     HEADLINE,
     MAX_RATIOS,
@@ -18,16 +19,11 @@ from prr_experiments.reports.analysis import (
 )
 from prr_experiments.reports.render import Section
 from prr_experiments.reports.units import config_unit, metric_unit, with_unit
+from prr_experiments.reports.wording import percent_change, with_interval
 from prr_experiments.search_spaces import EDGE_FACTOR, SEARCH_SPACES, edge_of_range
 
 #: A change of the ratio smaller than this is "no difference".
 NEGLIGIBLE = 0.01
-
-
-def percent(ratio: float) -> str:
-    """A ratio as a change in words: 0.93 -> "7.0 % smaller", 1.02 -> "2.0 % larger"."""
-    change = (1.0 - ratio) * 100
-    return f"{abs(change):.1f} % {'smaller' if change >= 0 else 'larger'}"
 
 
 def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) -> list[str]:
@@ -36,7 +32,7 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
     Parameters
     ----------
     pairs : pandas.DataFrame
-        :func:`.analysis.pair_controllers`.
+        :func:`.pairing.pair_controllers`.
     breakdown : list of str
         The ``cfg.*`` columns the benefit is broken down by.
     tuned : dict or None
@@ -53,7 +49,7 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
         text = (
             "With fixed gains, adding the synchronization error (A-S against plain adaptive) "
             "changes the maximum pose error by a median of "
-            + ", ".join(f"{(ratio - 1) * 100:+.1f} % in {axis}" for axis, ratio in medians.items())
+            + ", ".join(f"{percent_change(ratio)} in {axis}" for axis, ratio in medians.items())
             + f" over {len(pairs)} paired runs."
         )
         effects = []
@@ -65,8 +61,8 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
             if by_value.max() - by_value.min() >= NEGLIGIBLE:
                 unit = config_unit(label)
                 effects.append(
-                    f"{label} (x: {(by_value.min() - 1) * 100:+.1f} % at "
-                    f"{with_unit(by_value.idxmin(), unit)}, {(by_value.max() - 1) * 100:+.1f} % "
+                    f"{label} (x: {percent_change(by_value.min())} at "
+                    f"{with_unit(by_value.idxmin(), unit)}, {percent_change(by_value.max())} "
                     f"at {with_unit(by_value.idxmax(), unit)})"
                 )
             else:
@@ -91,9 +87,10 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
 
 
 def _with_interval(summary_row: pd.Series, name: str, scale: float = 1.0, digits: int = 3) -> str:
-    """``value [low, high]`` of column ``name`` of a :func:`.analysis.matched_summary` row."""
-    values = [summary_row[key] * scale for key in (name, f"{name} low", f"{name} high")]
-    return f"{values[0]:.{digits}f} [{values[1]:.{digits}f}, {values[2]:.{digits}f}]"
+    """:func:`.wording.with_interval` of column ``name`` of a :func:`.analysis.matched_summary`
+    row, times ``scale``."""
+    ends = (summary_row[key] * scale for key in (name, f"{name} low", f"{name} high"))
+    return with_interval(*ends, digits=digits)
 
 
 def matched_finding(summary: pd.DataFrame) -> list[str]:
@@ -135,7 +132,10 @@ def benefit_sentences(pairs: pd.DataFrame, breakdown: list[str]) -> list[str]:
     medians = {label: pairs[f"ratio {label}"].median() for label in ("x max", "y max", "phi max")}
     lines.append(
         f"- Overall ({len(pairs)} pairs), the maximum error with A-S is "
-        + ", ".join(f"{percent(medians[label])} in {label.split()[0]}" for label in medians)
+        + ", ".join(
+            f"{percent_change(medians[label], words=True)} in {label.split()[0]}"
+            for label in medians
+        )
         + " than with plain adaptive control (medians)."
     )
     for label in medians:
@@ -165,8 +165,8 @@ def benefit_sentences(pairs: pd.DataFrame, breakdown: list[str]) -> list[str]:
         unit = config_unit(label)
         lines.append(
             f"- {label}: the benefit is largest at {with_unit(best, unit)} (x error "
-            f"{percent(x_ratio[best])}) and smallest at {with_unit(worst, unit)} "
-            f"({percent(x_ratio[worst])})."
+            f"{percent_change(x_ratio[best], words=True)}) and smallest at {with_unit(worst, unit)} "
+            f"({percent_change(x_ratio[worst], words=True)})."
         )
     return lines
 

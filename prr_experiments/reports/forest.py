@@ -2,7 +2,7 @@
 (A-S / plain adaptive, A-S / matched adaptive, A-S / PD, ...), the median paired ratio as a
 point, its 95 % interval as a bar, a line at 1 (no difference) on a log-scaled ratio axis.
 
-Drawn from :func:`prr_experiments.reports.statistics.ratio_summary` frames; no statistics are
+Drawn from :func:`.statistics.ratio_summary` frames; no statistics are
 computed here.
 """
 
@@ -48,6 +48,42 @@ def with_condition_label(summary: pd.DataFrame, columns: Sequence[str]) -> pd.Da
         axis=1,
     )
     return summary.assign(**{CONDITION: labels.astype(str) if len(summary) else []})
+
+
+def _not_available(ax: plt.Axes, y: float) -> None:
+    ax.text(1.0, y, "n/a", ha="center", va="center", fontsize=8, color=SAME_COLOUR)
+
+
+def _draw_row(ax: plt.Axes, y: float, row: pd.Series) -> None:
+    """One condition of a panel: its median ratio and interval, or ``n/a`` when undefined."""
+    median, low, high = row["median_ratio"], row["ci_low"], row["ci_high"]
+    if not (isinstance(median, float) and math.isfinite(median) and median > 0):
+        _not_available(ax, y)
+        return
+    differs = bool(row["differs"])
+    has_interval = math.isfinite(low) and math.isfinite(high)
+    ax.errorbar(
+        [median],
+        [y],
+        xerr=[[median - low], [high - median]] if has_interval else None,
+        fmt="o",
+        mfc=DIFFERS_COLOUR if differs else "white",
+        color=DIFFERS_COLOUR if differs else SAME_COLOUR,
+        capsize=3,
+        label=row[CONDITION],
+    )
+
+
+def _style_panel(ax: plt.Axes, title: str) -> None:
+    ax.axvline(1.0, color="k", lw=0.8, ls=":")
+    ax.set_xscale("log")
+    # Ratios as plain numbers at 1, 2, 5 per decade (0.5, 1, 2), not powers of ten.
+    ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(PLAIN)
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_title(title, fontsize=10)
+    ax.set_xlabel("median paired ratio (below 1: first better)")
+    ax.grid(axis="x", which="both", alpha=0.3)
 
 
 def forest_axes(
@@ -100,37 +136,10 @@ def forest_axes(
                 f"rows: {list(conditions)}"
             )
         for _, row in summary.iterrows():
-            y = rows[row[CONDITION]]
-            median, low, high = row["median_ratio"], row["ci_low"], row["ci_high"]
-            if not (isinstance(median, float) and math.isfinite(median) and median > 0):
-                ax.text(1.0, y, "n/a", ha="center", va="center", fontsize=8, color=SAME_COLOUR)
-                continue
-            differs = bool(row["differs"])
-            has_interval = math.isfinite(low) and math.isfinite(high)
-            error = [[median - low], [high - median]] if has_interval else None
-            ax.errorbar(
-                [median],
-                [y],
-                xerr=error,
-                fmt="o",
-                mfc=DIFFERS_COLOUR if differs else "white",
-                color=DIFFERS_COLOUR if differs else SAME_COLOUR,
-                capsize=3,
-                label=row[CONDITION],
-            )
+            _draw_row(ax, rows[row[CONDITION]], row)
         for missing in set(rows) - set(summary[CONDITION]):
-            ax.text(
-                1.0, rows[missing], "n/a", ha="center", va="center", fontsize=8, color=SAME_COLOUR
-            )
-        ax.axvline(1.0, color="k", lw=0.8, ls=":")
-        ax.set_xscale("log")
-        # Ratios as plain numbers at 1, 2, 5 per decade (0.5, 1, 2), not powers of ten.
-        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
-        ax.xaxis.set_major_formatter(PLAIN)
-        ax.xaxis.set_minor_formatter(NullFormatter())
-        ax.set_title(title, fontsize=10)
-        ax.set_xlabel("median paired ratio (below 1: first better)")
-        ax.grid(axis="x", which="both", alpha=0.3)
+            _not_available(ax, rows[missing])
+        _style_panel(ax, title)
     first = axes[0]
     first.set_yticks(range(len(conditions)), labels=list(conditions))
     first.set_ylim(len(conditions) - 0.5, -0.5)  # the first condition at the top

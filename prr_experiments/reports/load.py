@@ -16,23 +16,24 @@ from __future__ import annotations
 
 import json
 import math
-import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 import yaml
 
-from prr_experiments.io import JOB_FAILURE_FILE, METRICS_FILE
-from prr_experiments.reports.analysis import BENEFIT_METRICS, HEADLINE, MAGNITUDES
+from prr_experiments.reports.columns import BENEFIT_METRICS, HEADLINE, MAGNITUDES
+from prr_experiments.reports.jobs import (
+    CONFIG,
+    JOB_FAILURE,
+    METRICS,
+    OVERRIDES,
+    in_job_order,
+    job_dirs,
+    job_order,
+)
+from prr_experiments.reports.provenance import SweepProvenance, read_provenance
 
-CONFIG = Path(".hydra") / "config.yaml"
-OVERRIDES = Path(".hydra") / "overrides.yaml"
-HYDRA = Path(".hydra") / "hydra.yaml"
-METRICS = Path(METRICS_FILE)
-#: The launcher's record of a job that ended without metrics.json (a failed SLURM job).
-JOB_FAILURE = Path(JOB_FAILURE_FILE)
-MULTIRUN = Path("multirun.yaml")
 #: The metrics a completed run must carry: the report compares, ranks and tabulates them.
 REQUIRED_METRICS = tuple(
     dict.fromkeys(
@@ -51,10 +52,6 @@ NOT_STARTED_REASON = (
     "no metrics.json and no config yet: the job was interrupted as Hydra set it up, or is starting"
 )
 BROKEN = "broken"
-
-
-class SweepDirError(Exception):
-    """The sweep directory does not exist, cannot be listed or holds no job directory."""
 
 
 class TunedResultsError(Exception):
@@ -120,8 +117,8 @@ class SweepRuns:
             columns=BASE_COLUMNS,
         )
         if self.runs.empty:
-            return _in_job_order(extra)
-        return _in_job_order(pd.concat([self.runs, extra], ignore_index=True))
+            return in_job_order(extra)
+        return in_job_order(pd.concat([self.runs, extra], ignore_index=True))
 
 
 def _one_line(error: Exception) -> str:
@@ -259,42 +256,6 @@ def launcher_failure(run_dir: Path) -> tuple[str, str] | None:
     return (status, reason) if isinstance(status, str) and isinstance(reason, str) else None
 
 
-def job_dirs(sweep_dir: Path) -> list[Path]:
-    """The job directories of a sweep, in name order.
-
-    Raises
-    ------
-    SweepDirError
-        If ``sweep_dir`` is not a directory, cannot be listed, or holds no job directory.
-    """
-    sweep_dir = Path(sweep_dir)
-    if not sweep_dir.is_dir():
-        raise SweepDirError(f"sweep directory {sweep_dir} does not exist")
-    try:
-        children = sorted(sweep_dir.iterdir())
-    except OSError as error:
-        raise SweepDirError(f"sweep directory {sweep_dir} cannot be listed: {error}") from error
-    jobs = [
-        child
-        for child in children
-        if child.is_dir()
-        and any((child / name).exists() for name in (Path(".hydra"), METRICS, JOB_FAILURE))
-    ]
-    if not jobs:
-        raise SweepDirError(
-            f"sweep directory {sweep_dir} holds no job directory "
-            f"(a subdirectory with {CONFIG} or {METRICS})"
-        )
-    return jobs
-
-
-def _in_job_order(frame: pd.DataFrame) -> pd.DataFrame:
-    # Hydra numbers its jobs: 0, 1, ..., 10 rather than the name order 0, 1, 10, 2.
-    frame = frame.assign(_job_number=pd.to_numeric(frame["job"], errors="coerce"))
-    frame = frame.sort_values(["_job_number", "job"]).drop(columns="_job_number")
-    return frame.reset_index(drop=True)
-
-
 def collect(sweep_dir: Path) -> SweepRuns:
     """Read every job directory of ``sweep_dir``.
 
@@ -322,72 +283,13 @@ def collect(sweep_dir: Path) -> SweepRuns:
             rows.append(read_job(run_dir))
         except BrokenJob as error:
             broken.append(BrokenRun(run_dir, str(error)))
-    runs = _in_job_order(pd.DataFrame(rows)) if rows else pd.DataFrame(columns=BASE_COLUMNS)
+    runs = in_job_order(pd.DataFrame(rows)) if rows else pd.DataFrame(columns=BASE_COLUMNS)
     return SweepRuns(
         runs,
-        tuple(sorted(not_started, key=lambda path: _job_order(path.name))),
-        tuple(sorted(broken, key=lambda run: _job_order(run.run_dir.name))),
+        tuple(sorted(not_started, key=lambda path: job_order(path.name))),
+        tuple(sorted(broken, key=lambda run: job_order(run.run_dir.name))),
         read_provenance(sweep_dir),
     )
-
-
-@dataclass(frozen=True)
-class SweepProvenance:
-    """How a sweep was made, from its own ``.hydra`` files.
-
-    Parameters
-    ----------
-    command : str
-        The command line that ran it (``prr-run --multirun <overrides>``, shell-quoted).
-    launcher : str
-        The launcher chosen (``hydra/launcher``: ``basic``, ``joblib``, ``slurm``, ...).
-    """
-
-    command: str
-    launcher: str
-
-
-def read_provenance(sweep_dir: Path) -> SweepProvenance | None:
-    """The command line and launcher of a sweep, None if its files do not say.
-
-    Read from ``<sweep_dir>/multirun.yaml`` (the sweep's config as Hydra saved it, with the
-    command line's overrides as typed), else from the first job's ``.hydra/hydra.yaml`` (then
-    the overrides are that job's, swept values resolved).
-    """
-    sweep_dir = Path(sweep_dir)
-    candidates = [sweep_dir / MULTIRUN]
-    try:
-        candidates += [path / HYDRA for path in job_dirs(sweep_dir)[:1]]
-    except SweepDirError:
-        pass
-    for path in candidates:
-        try:
-            config = yaml.safe_load(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError, yaml.YAMLError):
-            continue
-        hydra = config.get("hydra", config) if isinstance(config, dict) else None
-        try:
-            # hydra.mode=MULTIRUN is how Hydra records --multirun itself.
-            overrides = [
-                *(o for o in hydra["overrides"]["hydra"] if o != "hydra.mode=MULTIRUN"),
-                *hydra["overrides"]["task"],
-            ]
-            launcher = hydra["runtime"]["choices"]["hydra/launcher"]
-        except (KeyError, TypeError):
-            continue
-        if not all(isinstance(o, str) for o in overrides) or not isinstance(launcher, str):
-            continue
-        command = shlex.join(["prr-run", "--multirun", *overrides])
-        return SweepProvenance(command, launcher)
-    return None
-
-
-def _job_order(name: str) -> tuple[float, str]:
-    # The order of _in_job_order: numbered jobs by number, then the others by name.
-    try:
-        return float(name), name
-    except ValueError:
-        return math.inf, name
 
 
 def read_tuned(path: Path) -> dict | None:

@@ -1,6 +1,6 @@
 """One renderer for every report: a title and a list of :class:`Section` s, to Markdown, and
 from that same Markdown to one self-contained HTML page (markdown-it-py with tables and
-footnotes; figures and animations inlined as base64).
+footnotes; figures and animations inlined as base64); :func:`write_pages` writes both.
 
 A section holds blocks in reading order: a paragraph (``str``; it may span several lines,
 which Markdown joins), a list item (a ``str`` starting with ``"- "``; consecutive items form
@@ -23,7 +23,12 @@ import pandas as pd
 from markdown_it import MarkdownIt
 from mdit_py_plugins.footnote import footnote_plugin
 
+from prr_experiments.io import write_atomic
+
 BULLET = "- "
+#: The pages of every report folder: the Markdown and the HTML page made from it.
+MARKDOWN_PAGE = "report.md"
+HTML_PAGE = "report.html"
 
 #: Media types of the files a report can embed, by suffix.
 MEDIA_TYPES = {".png": "image/png", ".gif": "image/gif", ".svg": "image/svg+xml"}
@@ -243,3 +248,45 @@ def render_html(title: str, sections: list[Section], report_dir: Path) -> str:
     """The report as one HTML page: :func:`render_markdown` through :func:`markdown_to_html`,
     figures read from ``report_dir`` and inlined."""
     return markdown_to_html(title, render_markdown(title, sections), report_dir)
+
+
+def page_title(markdown: str) -> str:
+    """The title of a report's Markdown: its first line, ``# <title>``.
+
+    Raises
+    ------
+    ValueError
+        If the first line is not a level-1 heading.
+    """
+    first = markdown.split("\n", 1)[0]
+    if not first.startswith("# "):
+        raise ValueError(
+            f"a report's first line is {first!r}, which is not allowed: it must be its title, "
+            "'# <title>'"
+        )
+    return first.removeprefix("# ")
+
+
+def write_pages(folder: Path, markdown: str) -> tuple[Path, Path]:
+    """Write a report's two pages into ``folder``, each atomically: :data:`MARKDOWN_PAGE` and
+    the self-contained :data:`HTML_PAGE` made from it.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The report folder; it holds the figures the Markdown names (inlined into the page).
+    markdown : str
+        The report (:func:`render_markdown`); its first line is its title (:func:`page_title`).
+
+    Returns
+    -------
+    (pathlib.Path, pathlib.Path)
+        The Markdown and the HTML page.
+    """
+    folder = Path(folder)
+    # The page first: a figure that cannot be inlined stops the report before either is written.
+    page = markdown_to_html(page_title(markdown), markdown, folder)
+    return (
+        write_atomic(folder / MARKDOWN_PAGE, lambda path: path.write_text(markdown, "utf-8")),
+        write_atomic(folder / HTML_PAGE, lambda path: path.write_text(page, "utf-8")),
+    )

@@ -1,5 +1,5 @@
-"""Reading the replicates of a sweep's runs: one row per replicate, for the paired statistics
-of :mod:`prr_experiments.reports.statistics`.
+"""Reading the replicates of a sweep's runs: one row per replicate, for the pairs of
+:func:`.pairing.pair_replicates`.
 
 A run with ``sim.replicates > 1`` has ``replicates.parquet`` (one row per replicate: its index,
 seeds, status, reason and every metric); a single run is its own replicate 0. A run that
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from prr_experiments.reports.statistics import REPLICATE
+from prr_experiments.reports.pairing import REPLICATE
 
 REPLICATES = Path("replicates.parquet")
 REPLICATE_COUNT = "cfg.sim.replicates"

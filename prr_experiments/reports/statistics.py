@@ -1,41 +1,43 @@
-"""Paired comparisons of two controllers (SPEC 14): which replicate of controller A goes with
-which replicate of controller B, and, per condition, the median paired ratio with its 95 %
-bootstrap interval, the probability of improvement, the interquartile mean.
+"""What paired runs say, for every report (SPEC 14): the one bootstrap interval, the
+probability of improvement with its interval, and the paired-ratio statistics of a condition.
 
-Pure functions of pandas frames and numpy arrays: no files (the per-replicate rows are read by
-:mod:`prr_experiments.reports.replicates`), no figures, no sentences.
+Pure functions of numpy arrays and pandas frames: no files, no figures, no sentences. Which run
+goes with which is :mod:`.pairing`'s; how a number is worded, :mod:`.wording`'s.
 
-The ratio of a pair is ``|metric of A| / |metric of B|`` (magnitudes: the signed maxima of
-:mod:`prr_experiments.metrics` are errors of either sign); below 1, A has the smaller error.
+The ratio of a pair is ``|metric of A| / |metric of B|`` (:func:`.pairing.paired_ratio`);
+below 1, A has the smaller error.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 from scipy.stats import bootstrap, norm, trim_mean
 
+from prr_experiments.reports.pairing import paired_ratio
+
 #: Confidence level of every interval.
 CONFIDENCE = 0.95
-#: Bootstrap resamples (scipy's default): the percentile interval's end points are order
-#: statistics of the resampled medians, stable to about 1 % of the interval at this count.
+#: Bootstrap resamples of every interval (scipy's default). The percentile interval's end points
+#: are order statistics of the resampled statistic: at 9,999 resamples they are stable to about
+#: 1 % of the interval's width, and the sweep report's dozens of intervals still take well under
+#: a second (every statistic here is vectorized).
 RESAMPLES = 9999
 #: Seed of the bootstrap: the same data give the same interval on every machine and run.
 SEED = 0
-#: The bootstrap interval method. Percentile rather than BCa: BCa's acceleration is a jackknife
-#: estimate, and the jackknife of a median is inconsistent (a leave-one-out median takes at
-#: most two values), so BCa's correction is noise for this statistic; the percentile interval
-#: is also invariant under the log transform, so the interval of a ratio is the same whether
-#: ratios or log-ratios are resampled (and the log-scaled forest plot is honest).
+#: The bootstrap interval method of every interval. Percentile rather than BCa: BCa's
+#: acceleration is a jackknife estimate, and the jackknife of a median is inconsistent (a
+#: leave-one-out median takes at most two values), so BCa's correction is noise for the medians
+#: reported here; the percentile interval is also invariant under monotone transforms, so the
+#: interval of a ratio is the same whether ratios or log-ratios are resampled (and the
+#: log-scaled forest plot is honest).
 METHOD = "percentile"
 #: Proportion of the ratios trimmed at each end by the interquartile mean.
 IQM_TRIM = 0.25
-#: The replicate key of the rows :mod:`prr_experiments.reports.replicates` reads.
-REPLICATE = "replicate"
 #: Columns of :func:`ratio_summary` after the condition columns.
 SUMMARY_COLUMNS = (
     "n",
@@ -51,27 +53,130 @@ SUMMARY_COLUMNS = (
 )
 
 
-class PairingError(ValueError):
-    """The rows of the two controllers do not pair one to one."""
-
-
-@dataclass(frozen=True)
-class PairedReplicates:
-    """What :func:`pair_replicates` made of two controllers' rows.
+def bootstrap_interval(
+    statistic: Callable[..., np.ndarray], samples: Sequence[np.ndarray]
+) -> tuple[float, float]:
+    """The 95 % paired percentile-bootstrap interval of ``statistic`` (:data:`RESAMPLES`,
+    :data:`METHOD`, :data:`SEED`): the one interval of every report.
 
     Parameters
     ----------
-    pairs : pandas.DataFrame
-        One row per pair whose two replicates completed: the key columns, ``run_a``,
-        ``run_b`` (run directories, if the rows have ``run_dir``) and ``<metric>_a``,
-        ``<metric>_b`` for each metric.
-    excluded : pandas.DataFrame
-        One row per pair where a replicate did not complete: the key columns, ``status_a``,
-        ``status_b`` and ``reason`` (which side failed and why). Nothing is dropped silently.
-    """
+    statistic : callable
+        ``statistic(*samples, axis=-1)``, vectorized along ``axis`` (numpy's reductions are).
+    samples : sequence of numpy.ndarray, each shape (n,)
+        Paired samples: element ``i`` of each belongs to pair ``i``; pairs are resampled
+        together.
 
-    pairs: pd.DataFrame
-    excluded: pd.DataFrame
+    Returns
+    -------
+    (float, float)
+        The interval's ends; NaN with fewer than two pairs. The point itself when every
+        resample gives it.
+    """
+    if len(samples[0]) < 2:
+        return math.nan, math.nan
+    # A resample may divide by zero (a share of no benefit): NaN, as the statistic says.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        result = bootstrap(
+            tuple(samples),
+            statistic,
+            paired=True,
+            vectorized=True,
+            n_resamples=RESAMPLES,
+            confidence_level=CONFIDENCE,
+            method=METHOD,
+            random_state=SEED,
+        )
+    low, high = result.confidence_interval
+    return float(low), float(high)
+
+
+def median_ratio(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
+    """Median of ``|a| / |b|`` along ``axis`` (a :func:`bootstrap_interval` statistic)."""
+    return np.median(np.abs(a) / np.abs(b), axis=axis)
+
+
+def surviving_fraction(adaptive: np.ndarray, matched: np.ndarray, axis: int = -1) -> np.ndarray:
+    """How much of A-S's benefit over plain adaptive survives gain matching (issue 16).
+
+    Parameters
+    ----------
+    adaptive, matched : numpy.ndarray, shape (..., n)
+        The ratios ``|A-S| / |plain adaptive|`` and ``|A-S| / |matched adaptive|`` of the same
+        A-S runs.
+    axis : int
+        The axis of the pairs.
+
+    Returns
+    -------
+    numpy.ndarray or float
+        ``(1 - median(matched)) / (1 - median(adaptive))``: 1, all of it is the
+        synchronization; 0, all of it is the larger velocity gain; NaN with no benefit at all.
+    """
+    benefit = 1.0 - np.median(adaptive, axis=axis)
+    left = 1.0 - np.median(matched, axis=axis)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(benefit != 0, left / np.where(benefit != 0, benefit, 1.0), math.nan)
+
+
+def wilson_interval(successes: float, n: int) -> tuple[float, float]:
+    """Wilson score interval (:data:`CONFIDENCE`) of a proportion ``successes / n``.
+
+    Parameters
+    ----------
+    successes : float
+        Number of successes (may be a half-integer when ties count half).
+    n : int
+        Number of trials, at least 1.
+
+    Returns
+    -------
+    (float, float)
+        The interval's ends, inside [0, 1].
+    """
+    if n < 1:
+        raise ValueError(f"n = {n} is not allowed: at least 1 trial")
+    z = float(norm.ppf(0.5 + CONFIDENCE / 2))
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def probability_of_improvement(ratios: np.ndarray) -> float:
+    """Fraction of the ratios below 1, ratios equal to 1 counted half (so that two identical
+    controllers score 0.5).
+
+    Parameters
+    ----------
+    ratios : numpy.ndarray, shape (n,)
+        Paired ratios ``|a| / |b|``, n >= 1.
+
+    Returns
+    -------
+    float
+        In [0, 1].
+    """
+    ratios = np.asarray(ratios, dtype=float)
+    return float((np.sum(ratios < 1.0) + 0.5 * np.sum(ratios == 1.0)) / ratios.size)
+
+
+def improvement(ratios: np.ndarray) -> tuple[float, float, float]:
+    """The probability of improvement and its interval: the one such interval of every report.
+
+    Parameters
+    ----------
+    ratios : numpy.ndarray, shape (n,)
+        Paired ratios, n >= 1.
+
+    Returns
+    -------
+    (float, float, float)
+        :func:`probability_of_improvement` and its :func:`wilson_interval` (unlike a bootstrap,
+        not collapsed to a point when every pair improves).
+    """
+    p = probability_of_improvement(ratios)
+    return (p, *wilson_interval(p * len(ratios), len(ratios)))
 
 
 @dataclass(frozen=True)
@@ -85,14 +190,10 @@ class RatioStatistics:
     median_ratio : float
         Median of ``|a| / |b|``; NaN when it is undefined (see ``reason``).
     ci_low, ci_high : float
-        95 % percentile-bootstrap interval of the median (pairs resampled jointly); NaN when
-        there is nothing to resample (n < 2, all ratios equal) or the ratio is undefined.
-    p_improvement : float
-        ``P(|a| < |b|)``, the fraction of pairs where A has the smaller error, ties counted
-        half (so that two identical controllers score 0.5).
-    p_ci_low, p_ci_high : float
-        Its 95 % Wilson score interval (unlike a bootstrap, not collapsed to a point when every
-        pair improves).
+        Its :func:`bootstrap_interval` (pairs resampled jointly); NaN when there is nothing to
+        resample (n < 2, all ratios equal) or the ratio is undefined.
+    p_improvement, p_ci_low, p_ci_high : float
+        :func:`improvement`: ``P(|a| < |b|)``, ties counted half, and its Wilson interval.
     iqm_ratio : float
         Interquartile mean of the ratios (``scipy.stats.trim_mean(ratios, 0.25)``).
     differs : bool
@@ -113,72 +214,15 @@ class RatioStatistics:
     reason: str
 
 
-def _median_of_ratios(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
-    return np.median(a / b, axis=axis)
-
-
-def wilson_interval(
-    successes: float, n: int, confidence: float = CONFIDENCE
-) -> tuple[float, float]:
-    """Wilson score interval of a proportion ``successes / n``.
-
-    Parameters
-    ----------
-    successes : float
-        Number of successes (may be a half-integer when ties count half).
-    n : int
-        Number of trials, at least 1.
-    confidence : float
-        Confidence level in (0, 1).
-
-    Returns
-    -------
-    (float, float)
-        The interval's ends, inside [0, 1].
-    """
-    if n < 1:
-        raise ValueError(f"n = {n} is not allowed: at least 1 trial")
-    z = float(norm.ppf(0.5 + confidence / 2))
-    p = successes / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return max(0.0, centre - half), min(1.0, centre + half)
-
-
-def probability_of_improvement(ratios: np.ndarray) -> float:
-    """Fraction of the ratios below 1, ratios equal to 1 counted half.
-
-    Parameters
-    ----------
-    ratios : numpy.ndarray, shape (n,)
-        Paired ratios ``|a| / |b|``, n >= 1.
-
-    Returns
-    -------
-    float
-        In [0, 1].
-    """
-    ratios = np.asarray(ratios, dtype=float)
-    return float((np.sum(ratios < 1.0) + 0.5 * np.sum(ratios == 1.0)) / ratios.size)
-
-
 def _undefined(n: int, reason: str, ratios: np.ndarray | None = None) -> RatioStatistics:
     nan = math.nan
     if ratios is None:
         return RatioStatistics(n, nan, nan, nan, nan, nan, nan, nan, False, reason)
-    p = probability_of_improvement(ratios)
-    p_low, p_high = wilson_interval(p * ratios.size, ratios.size)
     value = float(ratios[0])
-    return RatioStatistics(n, value, nan, nan, p, p_low, p_high, value, False, reason)
+    return RatioStatistics(n, value, nan, nan, *improvement(ratios), value, False, reason)
 
 
-def ratio_statistics(
-    a: np.ndarray,
-    b: np.ndarray,
-    confidence: float = CONFIDENCE,
-    n_resamples: int = RESAMPLES,
-    seed: int = SEED,
-) -> RatioStatistics:
+def ratio_statistics(a: np.ndarray, b: np.ndarray) -> RatioStatistics:
     """The paired-ratio statistics of one condition.
 
     Parameters
@@ -186,12 +230,6 @@ def ratio_statistics(
     a, b : numpy.ndarray, shape (n,)
         The metric of controller A and of controller B, pair ``i`` being ``(a[i], b[i])``
         (same condition, same seeds). Magnitudes are compared (signs are dropped).
-    confidence : float
-        Confidence level of the intervals.
-    n_resamples : int
-        Bootstrap resamples.
-    seed : int
-        Seed of the bootstrap (fixed: the same data always give the same interval).
 
     Returns
     -------
@@ -223,176 +261,36 @@ def ratio_statistics(
         return _undefined(
             n, f"{int(zero.sum())} of {n} pairs have a zero metric for B: the ratio is undefined"
         )
-    ratios = a / b
+    ratios = paired_ratio(a, b)
     if n < 2:
         return _undefined(n, "one pair: no interval", ratios)
     if np.all(ratios == ratios[0]):
         return _undefined(n, f"all {n} ratios equal {ratios[0]:.6g}: no spread to resample", ratios)
-    result = bootstrap(
-        (a, b),
-        _median_of_ratios,
-        paired=True,
-        vectorized=True,
-        n_resamples=n_resamples,
-        confidence_level=confidence,
-        method=METHOD,
-        random_state=seed,
-    )
-    low, high = (float(end) for end in result.confidence_interval)
-    p = probability_of_improvement(ratios)
-    p_low, p_high = wilson_interval(p * n, n, confidence)
+    low, high = bootstrap_interval(median_ratio, (a, b))
     return RatioStatistics(
-        n=n,
-        median_ratio=float(np.median(ratios)),
-        ci_low=low,
-        ci_high=high,
-        p_improvement=p,
-        p_ci_low=p_low,
-        p_ci_high=p_high,
+        n,
+        float(np.median(ratios)),
+        low,
+        high,
+        *improvement(ratios),
         iqm_ratio=float(trim_mean(ratios, IQM_TRIM)),
         differs=bool(high < 1.0 or low > 1.0),
         reason="",
     )
 
 
-def _plain(value):
-    """A numpy scalar as the Python value it holds (for messages)."""
-    return value.item() if isinstance(value, np.generic) else value
-
-
-def _key_text(key) -> str:
-    return ", ".join(f"{name} = {_plain(value)!r}" for name, value in key.items())
-
-
-def _check_unique(rows: pd.DataFrame, keys: list[str], side: str) -> None:
-    duplicated = rows[rows.duplicated(keys, keep=False)]
-    if not duplicated.empty:
-        first = duplicated.iloc[0][keys]
-        raise PairingError(
-            f"controller {side} has {len(duplicated)} rows sharing a key, e.g. "
-            f"{_key_text(first)}: each condition and replicate must appear once per controller"
-        )
-
-
-def _check_matched(merged: pd.DataFrame, keys: list[str]) -> None:
-    for side, other in (("A", "B"), ("B", "A")):
-        lonely = merged[merged["_merge"] == ("left_only" if side == "A" else "right_only")]
-        if not lonely.empty:
-            raise PairingError(
-                f"{len(lonely)} rows of controller {side} have no partner of controller "
-                f"{other}, e.g. {_key_text(lonely.iloc[0][keys])}: both controllers must be run "
-                "on the same conditions and replicates"
-            )
-
-
-def _check_seeds(merged: pd.DataFrame, keys: list[str], seeds: list[str]) -> None:
-    for seed in seeds:
-        a, b = merged[f"{seed}_a"], merged[f"{seed}_b"]
-        # A replicate that never ran (its run stopped first) has no seeds to compare.
-        differ = a.notna() & b.notna() & (a != b)
-        if differ.any():
-            row = merged[differ].iloc[0]
-            raise PairingError(
-                f"{seed} differs within a pair ({_plain(row[f'{seed}_a'])!r} for A, "
-                f"{_plain(row[f'{seed}_b'])!r} for B) at {_key_text(row[keys])}: a pair must share "
-                "its seeds"
-            )
-
-
-def pair_replicates(
-    rows: pd.DataFrame,
-    is_a: pd.Series,
-    is_b: pd.Series,
-    condition: Sequence[str],
-    metrics: Sequence[str],
-    replicate: str = REPLICATE,
-) -> PairedReplicates:
-    """Pair each replicate of controller A with the replicate of controller B that has the
-    same condition and replicate index (hence the same seeds).
-
-    Parameters
-    ----------
-    rows : pandas.DataFrame
-        One row per replicate (:func:`prr_experiments.reports.replicates.replicate_rows`): the
-        condition columns, ``replicate``, ``status``, the metrics and, if present, ``run_dir``,
-        ``reason`` and seed columns (names ending in ``_seed``).
-    is_a, is_b : pandas.Series of bool
-        Which rows are controller A and which are controller B (disjoint).
-    condition : sequence of str
-        The columns that define a condition (what a pair has in common besides the replicate).
-    metrics : sequence of str
-        The metrics to carry into the pairs.
-    replicate : str
-        The replicate index column.
-
-    Returns
-    -------
-    PairedReplicates
-        The pairs whose two replicates completed, and the pairs excluded because one did not.
-
-    Raises
-    ------
-    PairingError
-        If a column is missing, the masks overlap, a controller has two rows with the same key,
-        a row has no partner, or the seed columns of a pair differ.
-    """
-    keys = [*condition, replicate]
-    missing = [c for c in [*keys, "status", *metrics] if c not in rows]
-    if missing:
-        raise PairingError(f"the rows lack the columns {missing}; they have {list(rows.columns)}")
-    if (is_a & is_b).any():
-        raise PairingError(f"{int((is_a & is_b).sum())} rows are marked as both controllers")
-    seeds = [c for c in rows.columns if c.endswith("_seed") and c not in keys]
-    carried = [c for c in ("run_dir", "reason") if c in rows]
-    columns = list(dict.fromkeys([*keys, "status", *carried, *seeds, *metrics]))
-    side_a, side_b = rows.loc[is_a, columns], rows.loc[is_b, columns]
-    _check_unique(side_a, keys, "A")
-    _check_unique(side_b, keys, "B")
-    merged = side_a.merge(side_b, on=keys, how="outer", suffixes=("_a", "_b"), indicator=True)
-    _check_matched(merged, keys)
-    _check_seeds(merged, keys, seeds)
-    done = (merged["status_a"] == "completed") & (merged["status_b"] == "completed")
-    renamed = {"run_dir_a": "run_a", "run_dir_b": "run_b"}
-    pair_columns = [*keys, *(renamed[c] for c in renamed if c in merged)]
-    pair_columns += [f"{m}_{side}" for m in metrics for side in ("a", "b")]
-    pairs = merged.rename(columns=renamed).loc[done, pair_columns].reset_index(drop=True)
-    excluded = merged.loc[~done, [*keys, "status_a", "status_b"]].reset_index(drop=True)
-    reasons = []
-    for _, row in merged.loc[~done].iterrows():
-        parts = []
-        for side in ("a", "b"):
-            if row[f"status_{side}"] != "completed":
-                why = row.get(f"reason_{side}", "")
-                why = "" if not isinstance(why, str) else why
-                parts.append(
-                    f"{side.upper()} {row[f'status_{side}']}" + (f": {why}" if why else "")
-                )
-        reasons.append("; ".join(parts))
-    excluded["reason"] = pd.Series(reasons, dtype=object)
-    return PairedReplicates(pairs, excluded)
-
-
-def ratio_summary(
-    pairs: pd.DataFrame,
-    metric: str,
-    condition: Sequence[str],
-    confidence: float = CONFIDENCE,
-    n_resamples: int = RESAMPLES,
-    seed: int = SEED,
-) -> pd.DataFrame:
+def ratio_summary(pairs: pd.DataFrame, metric: str, condition: Sequence[str]) -> pd.DataFrame:
     """:func:`ratio_statistics` of ``metric`` for each condition of ``pairs``.
 
     Parameters
     ----------
     pairs : pandas.DataFrame
-        :attr:`PairedReplicates.pairs` (columns ``<metric>_a`` and ``<metric>_b``).
+        :attr:`.pairing.PairedReplicates.pairs` (columns ``<metric>_a`` and ``<metric>_b``).
     metric : str
         The metric compared.
     condition : sequence of str
         The condition columns; each distinct combination is one row, in order of first
         appearance in ``pairs``.
-    confidence, n_resamples, seed
-        As :func:`ratio_statistics` (the same seed for every condition).
 
     Returns
     -------
@@ -409,13 +307,7 @@ def ratio_summary(
     )
     for key, group in groups:
         key = key if isinstance(key, tuple) else (key,)
-        stats = ratio_statistics(
-            group[columns[0]].to_numpy(),
-            group[columns[1]].to_numpy(),
-            confidence,
-            n_resamples,
-            seed,
-        )
+        stats = ratio_statistics(group[columns[0]].to_numpy(), group[columns[1]].to_numpy())
         row = dict(zip(condition, key, strict=True))
         row.update({name: getattr(stats, name) for name in SUMMARY_COLUMNS})
         rows.append(row)

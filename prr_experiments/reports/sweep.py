@@ -1,4 +1,4 @@
-"""Sweep reports (SPEC 10): ``prr-report <sweep_dir> [--name NAME] [--out-root reports]``.
+"""Sweep reports (SPEC 10): what ``prr-report`` and the end-of-sweep callback write.
 
 Reads every job directory of a sweep (``.hydra/config.yaml``, ``.hydra/overrides.yaml``,
 ``metrics.json``) and writes ``reports/<name>/``: ``summary.csv`` and ``summary.parquet`` (one
@@ -6,19 +6,14 @@ row per job directory), ``report.md`` and a self-contained ``report.html`` (figu
 and the figures. Runs that differ only in the controller are paired; the synchronization
 benefit is the ratio ``|A-S error| / |plain adaptive error|`` per axis (below 1: A-S is
 better), and, with ``controller=adaptive_matched`` runs in the sweep, the same against plain
-adaptive at A-S's ``e_dot`` and ``e`` gains (the gain-matched ablation). Failed and unfinished runs are listed with their reasons, never dropped; so are job
-directories whose files cannot be read (broken runs), and the rest of the sweep is reported.
-
-Exit status: 0, the report is written; 3, the report is written but some job directories are
-broken (one ``prr-report: broken run <dir>: <problem>`` line each on stderr, and listed in the
-report); 2, no report: the sweep directory does not exist or holds no job directory, the
-report folder's ``tuned.json`` cannot be read, or the command line is wrong.
+adaptive at A-S's ``e_dot`` and ``e`` gains (the gain-matched ablation). Failed and unfinished
+runs are listed with their reasons, never dropped; so are job directories whose files cannot be
+read (broken runs), and the rest of the sweep is reported. A study sweep (runs labelled by
+``study.arm``) gets the paired robustness report instead (:mod:`.robustness`).
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,16 +21,17 @@ import pandas as pd
 
 from prr_experiments.io import write_atomic, write_parquet
 from prr_experiments.reports.analysis import (
+    controller_medians,
+    matched_summary,
+    median_ratios,
+    oracle_run_count,
+)
+from prr_experiments.reports.columns import (
     CONTROLLER_COLUMN,
     CONTROLLER_PREFIX,
     completed,
     condition_variables,
     config_key,
-    controller_medians,
-    matched_summary,
-    oracle_run_count,
-    pair_controllers,
-    ratio_summary,
     swept_variables,
 )
 from prr_experiments.reports.figures import plot_against
@@ -46,17 +42,11 @@ from prr_experiments.reports.findings import (
     matched_finding,
     tuned_section,
 )
-from prr_experiments.reports.load import (
-    BROKEN,
-    BrokenRun,
-    SweepDirError,
-    SweepRuns,
-    TunedResultsError,
-    collect,
-    read_tuned,
-)
-from prr_experiments.reports.render import Section, render_html, render_markdown
-from prr_experiments.reports.robustness import StudyError, write_robustness_report
+from prr_experiments.reports.load import BROKEN, BrokenRun, SweepRuns, collect, read_tuned
+from prr_experiments.reports.pairing import pair_controllers
+from prr_experiments.reports.render import Section, render_markdown, write_pages
+from prr_experiments.reports.robustness import write_study_report
+from prr_experiments.reports.robustness_load import is_study, read_study, study_of
 
 #: The metrics of :func:`prr_experiments.control.decomposition.decomposition_metrics` (the
 #: report reads them from disk; it does not import the compiled core).
@@ -66,8 +56,6 @@ DECOMPOSITION_METRICS = (
     "feedback_coupling_rms_N",
     "model_term_difference_rms_N",
 )
-EXIT_BROKEN_RUNS = 3
-EXIT_NO_REPORT = 2
 TUNED_FILE = "tuned.json"
 
 
@@ -113,7 +101,7 @@ def _overview(sweep: SweepRuns, sweep_dir: Path, report_name: str, variables: li
     )
     if sweep.broken:
         overview.blocks.append(
-            f"**{_job_directories(len(sweep.broken))} cannot be read** (see Broken runs): "
+            f"**{job_directories(len(sweep.broken))} cannot be read** (see Broken runs): "
             "nothing from them is in the tables and figures."
         )
     overview.blocks += [
@@ -178,8 +166,8 @@ def build_sections(
     benefit.blocks += benefit_sentences(pairs, breakdown)
     benefit.blocks += controller_sentences(frame)
     if not pairs.empty:
-        benefit.blocks.append(ratio_summary(pairs, None))
-        benefit.blocks += [ratio_summary(pairs, config_key(column)) for column in breakdown]
+        benefit.blocks.append(median_ratios(pairs, None))
+        benefit.blocks += [median_ratios(pairs, config_key(column)) for column in breakdown]
     sections.append(benefit)
     if not matched.empty:
         sections.append(_ablation_section(frame, pairs, matched, breakdown))
@@ -197,20 +185,28 @@ def build_sections(
         )
     if tuned is not None:
         sections.append(tuned_section(tuned))
-    summary = sweep.summary()
-    failed = summary[~summary["status"].isin(["completed", BROKEN])]
-    failures = Section("Failed and unfinished runs")
-    if failed.empty:
-        failures.blocks.append(
-            "None: every readable run completed." if sweep.broken else "None: every run completed."
-        )
-    else:
-        failures.blocks.append(f"{len(failed)} runs did not complete:")
-        failures.blocks.append(failed[["job", "status", "reason", "overrides", "run_dir"]])
-    sections.append(failures)
+    sections.append(_failures_section(sweep))
     if sweep.broken:
         sections.append(_broken_section(sweep.broken))
     return sections
+
+
+def _failures_section(sweep: SweepRuns) -> Section:
+    """The runs that did not complete (broken ones have their own section)."""
+    summary = sweep.summary()
+    failed = summary[~summary["status"].isin(["completed", BROKEN])]
+    if failed.empty:
+        done = (
+            "None: every readable run completed." if sweep.broken else "None: every run completed."
+        )
+        return Section("Failed and unfinished runs", [done])
+    return Section(
+        "Failed and unfinished runs",
+        [
+            f"{len(failed)} runs did not complete:",
+            failed[["job", "status", "reason", "overrides", "run_dir"]],
+        ],
+    )
 
 
 def _ablation_section(
@@ -243,7 +239,8 @@ def _ablation_section(
     return section
 
 
-def _job_directories(count: int) -> str:
+def job_directories(count: int) -> str:
+    """``"1 job directory"``, ``"3 job directories"``."""
     return f"{count} job director{'y' if count == 1 else 'ies'}"
 
 
@@ -257,16 +254,11 @@ def _broken_section(broken: tuple[BrokenRun, ...]) -> Section:
     return Section(
         "Broken runs",
         [
-            f"{_job_directories(len(broken))} cannot be read; whatever they hold is left out of "
+            f"{job_directories(len(broken))} cannot be read; whatever they hold is left out of "
             "this report:",
             table,
         ],
     )
-
-
-def is_study(runs: pd.DataFrame) -> bool:
-    """Whether a sweep's runs are a study's (labelled by ``study.arm``)."""
-    return "cfg.study.arm" in runs and bool(runs["cfg.study.arm"].notna().any())
 
 
 def write_sweep_report(
@@ -300,13 +292,17 @@ def write_sweep_report(
         If ``sweep_dir`` does not exist or holds no job directory (nothing is written).
     TunedResultsError
         If the report folder holds a ``tuned.json`` that cannot be read (nothing is written).
+    StudyError
+        A study only: if a sweep is not a study, or no A-S arm has a partner (nothing is
+        written).
     """
     sweep_dir = Path(sweep_dir)
     sweep = collect(sweep_dir)
     name = name or f"sweep-{sweep_dir.name}"
     if is_study(sweep.runs):
         # A study's runs carry condition and arm labels: the paired robustness report.
-        folder = write_robustness_report(sweep_dir, train_dir, name, Path(out_root))
+        train = read_study(train_dir) if train_dir is not None else None
+        folder = write_study_report(study_of(sweep_dir, sweep.runs), Path(out_root) / name, train)
         return WrittenReport(folder, sweep.broken)
     report_dir = Path(out_root) / name
     tuned = read_tuned(report_dir / TUNED_FILE)
@@ -318,63 +314,10 @@ def write_sweep_report(
         summary.astype({c: str for c in summary.columns if summary[c].dtype == object}),
     )
     sections = build_sections(sweep, sweep_dir, report_dir, tuned)
-    title = f"Sweep report: {name}"
-    markdown = render_markdown(title, sections)
-    write_atomic(report_dir / "report.md", lambda tmp: tmp.write_text(markdown))
-    page = render_html(title, sections, report_dir)
-    write_atomic(report_dir / "report.html", lambda tmp: tmp.write_text(page))
+    write_pages(report_dir, render_markdown(f"Sweep report: {name}", sections))
     return WrittenReport(report_dir, sweep.broken)
 
 
 def broken_run_lines(broken: tuple[BrokenRun, ...], program: str) -> list[str]:
     """One ``<program>: broken run <dir>: <problem>`` line per broken run."""
     return [f"{program}: broken run {run.run_dir}: {run.problem}" for run in broken]
-
-
-def main(argv: list[str] | None = None) -> int:
-    """The ``prr-report`` command; returns its exit status (see the module docstring)."""
-    parser = argparse.ArgumentParser(
-        prog="prr-report",
-        description=__doc__.splitlines()[0],
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=(
-            "exit status:\n"
-            "  0  the report is written\n"
-            f"  {EXIT_BROKEN_RUNS}  the report is written, but some job directories are broken\n"
-            "     (unreadable or invalid files); each is listed in the report and on stderr\n"
-            f"  {EXIT_NO_REPORT}  no report: the sweep directory does not exist or holds no job\n"
-            "     directory, the report folder's tuned.json cannot be read, or bad arguments"
-        ),
-    )
-    parser.add_argument("sweep_dir", type=Path, help="a sweep directory (outputs/sweeps/<time>)")
-    parser.add_argument("--name", help="report name (default: sweep-<sweep dir name>)")
-    parser.add_argument("--out-root", type=Path, default=Path("reports"), help="parent folder")
-    parser.add_argument(
-        "--train",
-        type=Path,
-        help="a study only: the sweep of the same arms on the training conditions",
-    )
-    args = parser.parse_args(argv)
-    try:
-        report = write_sweep_report(args.sweep_dir, args.name, args.out_root, args.train)
-    except (SweepDirError, TunedResultsError, StudyError) as error:
-        print(f"prr-report: error: {error}", file=sys.stderr)
-        return EXIT_NO_REPORT
-    print(
-        f"prr-report: wrote {report.report_dir}/report.md, report.html, summary.csv, "
-        "summary.parquet"
-    )
-    if not report.broken:
-        return 0
-    for line in broken_run_lines(report.broken, "prr-report"):
-        print(line, file=sys.stderr)
-    print(
-        f"prr-report: {_job_directories(len(report.broken))} broken, listed in "
-        f"{report.report_dir}/report.md",
-        file=sys.stderr,
-    )
-    return EXIT_BROKEN_RUNS
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

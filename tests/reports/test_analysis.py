@@ -7,13 +7,10 @@ import pandas as pd
 import pytest
 
 from prr_experiments.control.decomposition import FeedbackParts, decomposition_metrics
-from prr_experiments.reports.analysis import (
-    matched_summary,
-    pair_controllers,
-    quartiles,
-    surviving_fraction,
-    swept_variables,
-)
+from prr_experiments.reports.analysis import matched_summary, quartiles
+from prr_experiments.reports.columns import swept_variables
+from prr_experiments.reports.pairing import pair_controllers
+from prr_experiments.reports.statistics import surviving_fraction
 from prr_experiments.reports.sweep import DECOMPOSITION_METRICS
 
 

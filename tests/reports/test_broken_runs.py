@@ -7,9 +7,9 @@ import re
 import pandas as pd
 import pytest
 
-from prr_experiments.reports.analysis import config_key, swept_variables
+from prr_experiments.cli.report import EXIT_BROKEN_RUNS, EXIT_NO_REPORT
+from prr_experiments.reports.columns import config_key, swept_variables
 from prr_experiments.reports.load import collect
-from prr_experiments.reports.sweep import EXIT_BROKEN_RUNS, EXIT_NO_REPORT
 from tests.reports.conftest import CONTROLLERS, run_report
 
 BROKEN_JOB = "1"  # the plain-adaptive run of the small sweep

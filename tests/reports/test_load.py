@@ -3,7 +3,8 @@
 import json
 import shutil
 
-from prr_experiments.reports.load import SweepProvenance, collect, read_provenance
+from prr_experiments.reports.load import collect
+from prr_experiments.reports.provenance import SweepProvenance, read_provenance
 from tests.reports.conftest import CONTROLLERS
 
 REASON = "SLURM job 7_1 ended TIMEOUT without writing metrics.json"

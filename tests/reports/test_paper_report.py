@@ -10,7 +10,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from prr_experiments.reports.paper import paper_numbers, render, render_page  # noqa: E402
+from prr_experiments.cli.paper_report import run_case  # noqa: E402
+from prr_experiments.reports.paper import paper_numbers  # noqa: E402
+from prr_experiments.reports.paper_sections import render, render_page  # noqa: E402
 
 REPORT = Path(__file__).resolve().parents[2] / "reports" / "paper"
 
@@ -25,7 +27,7 @@ def _flatten(tree, prefix=""):
 
 def test_regenerated_numbers_match_the_committed_report():
     committed = json.loads((REPORT / "numbers.json").read_text())
-    fresh, _ = paper_numbers()
+    fresh, _ = paper_numbers(run_case)
     fresh = json.loads(json.dumps(fresh))
     committed_flat, fresh_flat = dict(_flatten(committed)), dict(_flatten(fresh))
     assert committed_flat.keys() == fresh_flat.keys()

@@ -15,9 +15,12 @@ from prr_experiments.reports.render import (
     data_uri,
     format_value,
     markdown_table,
+    markdown_to_html,
+    page_title,
     prose,
     render_html,
     render_markdown,
+    write_pages,
 )
 
 
@@ -112,3 +115,31 @@ def test_gif_figures_are_inlined_as_gif_and_other_files_are_refused(tmp_path):
     (tmp_path / "a.bmp").write_bytes(b"BM")
     with pytest.raises(ValueError, match=r"figure '.*a\.bmp' is not allowed: its suffix must be"):
         data_uri(tmp_path / "a.bmp")
+
+
+def test_write_pages_writes_the_markdown_and_the_page_made_from_it(tmp_path):
+    _write_plot(tmp_path / "plot.png")
+    markdown = render_markdown("A report", [Section("S", ["Text.", Figure("plot.png")])])
+    written = write_pages(tmp_path, markdown)
+    assert written == (tmp_path / "report.md", tmp_path / "report.html")
+    assert (tmp_path / "report.md").read_text() == markdown
+    assert (tmp_path / "report.html").read_text() == markdown_to_html(
+        "A report", markdown, tmp_path
+    )
+    assert "<title>A report</title>" in (tmp_path / "report.html").read_text()
+    # Atomic: no temporary file is left beside them.
+    assert sorted(path.name for path in tmp_path.iterdir()) == [
+        "plot.png",
+        "report.html",
+        "report.md",
+    ]
+
+
+def test_write_pages_writes_nothing_when_the_page_cannot_be_made(tmp_path):
+    with pytest.raises(ValueError, match=r"a report's first line is 'Title', which is not allowed"):
+        write_pages(tmp_path, "Title\n\nText.\n")
+    markdown = render_markdown("R", [Section("S", [Figure("missing.png")])])
+    with pytest.raises(FileNotFoundError, match="missing.png"):
+        write_pages(tmp_path, markdown)
+    assert list(tmp_path.iterdir()) == []
+    assert page_title(markdown) == "R"

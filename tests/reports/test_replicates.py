@@ -1,7 +1,7 @@
 import pandas as pd
 
+from prr_experiments.reports.pairing import pair_replicates
 from prr_experiments.reports.replicates import replicate_rows
-from prr_experiments.reports.statistics import pair_replicates
 
 
 def _run(tmp_path, name, controller, status, replicates, **metrics):

@@ -11,8 +11,8 @@ COMMITTED_TUNED = Path(__file__).resolve().parents[2] / "reports" / "sync-benefi
 
 SCRIPT = """
 import json, sys
-from prr_experiments.reports import analysis, figures, findings, load, render, sweep
-status = sweep.main(sys.argv[1:])
+from prr_experiments.cli import report
+status = report.main(sys.argv[1:])
 optuna = sorted(name for name in sys.modules if name.split(".")[0] == "optuna")
 print(json.dumps({"status": status, "optuna": optuna}))
 """
@@ -42,3 +42,25 @@ def test_a_report_with_tuned_gains_does_not_import_optuna(small_sweep, tmp_path)
     markdown = (report / "report.md").read_text()
     assert "## Each controller at its best (tuned gains)" in markdown
     assert "At the edge of the search range" in markdown
+
+
+LAYERS = """
+import importlib, json, pkgutil, sys
+import prr_experiments.reports as reports
+for module in pkgutil.iter_modules(reports.__path__):
+    importlib.import_module(f"prr_experiments.reports.{module.name}")
+print(json.dumps(sorted(sys.modules)))
+"""
+
+
+def test_reports_never_import_what_runs_experiments():
+    # Reports sit beside cli/, above experiment: they read files (and the config schema) but
+    # run nothing; prr-paper-report's runs are handed in by its entry point in cli/.
+    process = subprocess.run(
+        [sys.executable, "-c", LAYERS], capture_output=True, text=True, timeout=300
+    )
+    assert process.returncode == 0, process.stderr
+    modules = json.loads(process.stdout.splitlines()[-1])
+    assert "prr_experiments.reports.paper" in modules  # every module was imported
+    forbidden = ("prr_experiments.experiment", "prr_experiments.sim", "prr_experiments.cli")
+    assert [m for m in modules if m.startswith(forbidden)] == []

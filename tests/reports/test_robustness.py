@@ -7,7 +7,10 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from prr_experiments.reports.robustness import comparisons, write_robustness_report
+from prr_experiments.reports.robustness import write_robustness_report
+from prr_experiments.reports.robustness_analysis import compare
+from prr_experiments.reports.robustness_findings import condition_table
+from prr_experiments.reports.robustness_load import Comparison, comparisons, read_study
 
 SWEEP = Path(__file__).parents[1] / "data" / "robustness-sweep"
 
@@ -56,9 +59,7 @@ def test_report_regenerates_with_independently_recomputed_ratios(tmp_path):
 def test_condition_table_keeps_each_comparisons_probability(tmp_path):
     """Two comparisons with the same kind of partner (as two A-S arms against their own plain
     adaptive would be): each keeps its own P(better) column."""
-    from prr_experiments.reports.robustness import Comparison, compare, condition_table, study_rows
-
-    _, rows = study_rows(SWEEP)
+    rows = read_study(SWEEP).rows
     results = {
         c: compare(rows, c)
         for c in (
@@ -68,7 +69,7 @@ def test_condition_table_keeps_each_comparisons_probability(tmp_path):
     }
     table = condition_table(results, "position_err_rms_mm", ["train_nominal", "train_step_leg1"])
     for comparison, result in results.items():
-        summary = result["summaries"]["position_err_rms_mm"].set_index("cfg.study.condition")
+        summary = result.summaries["position_err_rms_mm"].set_index("cfg.study.condition")
         column = table[f"P(A-S better), {comparison.label}"].to_numpy()
         expected = summary.loc[["train_nominal", "train_step_leg1"], "p_improvement"].to_numpy()
         np.testing.assert_array_equal(column, expected)

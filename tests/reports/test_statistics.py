@@ -5,13 +5,15 @@ import pandas as pd
 import pytest
 from scipy.stats import binom
 
+from prr_experiments.reports.analysis import matched_summary
+from prr_experiments.reports.pairing import PairingError, pair_replicates, paired_ratio
 from prr_experiments.reports.statistics import (
     SUMMARY_COLUMNS,
-    PairingError,
-    pair_replicates,
+    bootstrap_interval,
     probability_of_improvement,
     ratio_statistics,
     ratio_summary,
+    surviving_fraction,
     wilson_interval,
 )
 
@@ -30,7 +32,7 @@ def test_a_known_median_ratio_lands_in_its_interval_at_the_stated_rate():
     for _ in range(draws):
         b = rng.lognormal(0.0, 0.5, n)
         a = b * rng.lognormal(math.log(true_ratio), 0.3, n)
-        stats = ratio_statistics(a, b, n_resamples=2000)
+        stats = ratio_statistics(a, b)
         covered += stats.ci_low <= true_ratio <= stats.ci_high
     assert (low, high) == (365, 392)
     assert low <= covered <= high
@@ -197,3 +199,28 @@ def test_summary_has_one_row_per_condition_in_order():
     assert step["median_ratio"] == pytest.approx(0.6)
     assert step["reason"].startswith("all 20 ratios equal 0.6")
     assert summary.set_index("cond").loc["single", "reason"] == "one pair: no interval"
+
+
+def test_the_sweep_and_the_study_report_draw_the_same_interval_from_the_same_pairs():
+    # One bootstrap for every report: the sweep report resamples its pairs' ratios, the study
+    # report the pairs' two metrics, with the same resamples, so the intervals are identical.
+    rng = np.random.default_rng(11)
+    b = rng.lognormal(0.0, 0.5, 30)
+    a = b * rng.lognormal(math.log(0.9), 0.2, 30)
+    ratios = paired_ratio(a, b)
+    pairs = pd.DataFrame(
+        {f"{kind}ratio {axis} max": ratios for kind in ("", "matched ") for axis in ("x", "y")}
+        | {f"{kind}ratio phi max": ratios for kind in ("", "matched ")}
+    )
+    sweep = matched_summary(pairs).iloc[0]
+    study = ratio_statistics(a, b)
+    assert (sweep["vs adaptive low"], sweep["vs adaptive high"]) == (study.ci_low, study.ci_high)
+    assert sweep["vs adaptive"] == study.median_ratio
+    assert study.ci_low < study.median_ratio < study.ci_high
+
+
+def test_bootstrap_interval_of_too_few_or_identical_pairs():
+    assert all(math.isnan(end) for end in bootstrap_interval(np.median, (np.array([1.0]),)))
+    assert bootstrap_interval(np.median, (np.full(5, 0.7),)) == (0.7, 0.7)
+    # No benefit at all in a resample: the surviving share is undefined there, not an error.
+    assert math.isnan(surviving_fraction(np.ones(3), np.full(3, 0.9)))

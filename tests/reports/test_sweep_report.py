@@ -12,8 +12,9 @@ import pytest
 
 from prr_experiments.cli.callbacks import count_jobs
 from prr_experiments.experiment import load_config
-from prr_experiments.reports.analysis import pair_controllers, swept_variables
+from prr_experiments.reports.columns import swept_variables
 from prr_experiments.reports.load import collect
+from prr_experiments.reports.pairing import pair_controllers
 from tests.cli.conftest import BIN, run_cli
 
 
