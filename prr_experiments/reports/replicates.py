@@ -37,9 +37,10 @@ def _run_replicates(run: pd.Series, metric_columns: list[str]) -> pd.DataFrame:
     else:
         rows = pd.DataFrame({REPLICATE: range(_replicate_count(run))})
         rows["status"], rows["reason"] = run["status"], run.get("reason", "")
-    for key, value in config.items():
-        rows[key] = value
-    return rows
+    # The run's config on every row, in one block: a column at a time fragments the frame (a
+    # pandas PerformanceWarning for each run of a study, whose config has ~200 keys).
+    shared = pd.DataFrame({key: [value] * len(rows) for key, value in config.items()}, rows.index)
+    return pd.concat([rows.drop(columns=[c for c in shared if c in rows]), shared], axis=1)
 
 
 def replicate_rows(runs: pd.DataFrame) -> pd.DataFrame:
