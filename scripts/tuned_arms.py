@@ -1,7 +1,7 @@
 """Write the robustness study's tuned arms (conf/arm/*_tuned.yaml) from prr-tune results.
 
-    python scripts/tuned_arms.py outputs/tune2/as/tuned.json outputs/tune2/adaptive/tuned.json \
-        outputs/tune2/pd/tuned.json
+    python scripts/tuned_arms.py outputs/tune3/as/tuned.json outputs/tune3/adaptive/tuned.json \
+        outputs/tune3/pd/tuned.json
 
 Each arm is the tuned controller with its best gains; ``matched_tuned`` is the gain-matched
 plain adaptive controller of the tuned A-S gains (``controller=adaptive_matched``).
@@ -9,9 +9,10 @@ plain adaptive controller of the tuned A-S gains (``controller=adaptive_matched`
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
+
+from prr_experiments.tuning.record import read_tuned
 
 ARMS = Path(__file__).resolve().parents[1] / "conf" / "arm"
 
@@ -33,8 +34,11 @@ def arm_yaml(name: str, controller: str, gains: dict, source: str, note: str) ->
 
 def main(paths: list[str]) -> None:
     for path in paths:
-        for controller, result in json.loads(Path(path).read_text()).items():
-            gains = result["gains"]
+        records = read_tuned(Path(path))
+        if records is None:
+            raise SystemExit(f"tuned_arms.py: {path} does not exist")
+        for controller, result in records.items():
+            gains = result.gains
             written = {f"{controller}_tuned": (controller, f"{controller} at its best")}
             if controller == "as":
                 written["matched_tuned"] = (

@@ -18,13 +18,13 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
-from prr_experiments.cli.overrides import COMPOSITION_ERRORS, check_overrides, explain
 from prr_experiments.cli.resume import finished_metrics, objective_value
 from prr_experiments.config.build import ConfigError
 from prr_experiments.config.schema import register_configs
 from prr_experiments.experiment import ExperimentOutcome, run_experiment
 from prr_experiments.io import write_figure, write_json, write_parquet
 from prr_experiments.metrics import objective_names
+from prr_experiments.overrides import COMPOSITION_ERRORS, check_overrides, explain
 from prr_experiments.paper import TABLE_2, TABLE_2_SOURCE
 
 

@@ -5,13 +5,13 @@ torque limit; the fair "each controller at its best" comparison.
              [--report reports/sync-benefit] [--slurm-workers N] [override ...]
 
 The study lives in SQLite storage (``--storage``), so rerunning the same command resumes it
-with more trials. Each trial composes the same config as ``prr-run`` (``controller=<name>`` plus
-the given overrides and the sampled gains) and runs it through
-:func:`prr_experiments.experiment.run_experiment`. Trials whose peak motor torque exceeds the
-limit are infeasible (Optuna constraints), failed runs are penalized. The gains are sampled
-within 90 % of the sampled-data stability limit of the conditions' control rate
-(:func:`prr_experiments.search_spaces.suggest_gains`), so no trial is spent on gains that
-diverge under the zero-order hold. With ``--report``, the
+with more trials. The conditions are composed once, as ``prr-run`` composes them
+(``controller=<name>`` plus the given overrides); each trial sets its sampled gains on a copy
+and runs it as :func:`prr_experiments.experiment.run_experiment` does. Trials whose peak motor
+torque exceeds the limit are infeasible (Optuna constraints), failed runs are penalized. The
+gains are sampled within 90 % of the sampled-data stability limit of the conditions' control
+rate (:func:`prr_experiments.tuning.search_spaces.suggest_gains`), so no trial is spent on
+gains that diverge under the zero-order hold. With ``--report``, the
 best result is recorded in ``<report>/tuned.json`` and shown by ``prr-report``.
 
 With ``--slurm-workers N`` the trials run as N SLURM jobs (workers) that share the study's
@@ -23,148 +23,26 @@ trial).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import re
+import shlex
 from pathlib import Path
 
 import optuna
 
-from prr_experiments.experiment import build_experiment, load_config, run_experiment
-from prr_experiments.io import write_json
-from prr_experiments.sampled_limit import lightest_joint_mass
-from prr_experiments.search_spaces import SEARCH_SPACES, suggest_gains
-from prr_experiments.tuning.sampling import reseed
-
-PENALTY = 1e6
-
-
-def sampled_data_bound(controller: str, overrides: list[str]) -> tuple[float, float]:
-    """The control period (s) and the lightest joint-space mass along the reference (kg) of
-    the tuned conditions: what :func:`~prr_experiments.search_spaces.suggest_gains` caps the
-    gains with (the limit of ``docs/controllers.md``)."""
-    built = build_experiment(load_config([f"controller={controller}", *overrides]))
-    references = built.setup.reference_array
-    poses = references[:: max(1, len(references) // 200)]
-    return 1.0 / built.settings.control_rate, lightest_joint_mass(built.robot, poses)
-
-
-def gain_overrides(controller: str, trial: optuna.Trial, bound=(None, None)) -> list[str]:
-    gains = suggest_gains(
-        controller, lambda name, low, high: trial.suggest_float(name, low, high, log=True), *bound
-    )
-    return [f"controller.{name}={value!r}" for name, value in gains.items()]
-
-
-def make_objective(controller: str, overrides: list[str], objective: str, torque_limit: float):
-    bound = sampled_data_bound(controller, overrides)
-
-    def evaluate(trial: optuna.Trial) -> float:
-        config = load_config(
-            [f"controller={controller}", *overrides, *gain_overrides(controller, trial, bound)]
-        )
-        outcome = run_experiment(config)
-        metrics = outcome.metrics
-        trial.set_user_attr("status", metrics["status"])
-        if metrics["status"] != "completed":
-            trial.set_user_attr("reason", metrics["reason"])
-            trial.set_user_attr("torque_excess_Nm", PENALTY)
-            trial.set_constraint("torque_excess_Nm", PENALTY)
-            return PENALTY
-        excess = metrics["torque_max_Nm"] - torque_limit
-        trial.set_user_attr("torque_excess_Nm", excess)
-        # Feasible when <= 0 (Optuna's constraint convention).
-        trial.set_constraint("torque_excess_Nm", excess)
-        for key in ("x_err_max_mm", "y_err_max_mm", "phi_err_max_deg", "torque_max_Nm"):
-            trial.set_user_attr(key, metrics[key])
-        return float(metrics[objective])
-
-    return evaluate
-
-
-def open_study(
-    controller: str,
-    storage: str,
-    study_name: str | None = None,
-    overrides: list[str] | None = None,
-    objective: str = "position_err_rms_mm",
-    torque_limit: float = math.inf,
-    seed: int = 0,
-) -> optuna.Study:
-    """Create (or load) the study, with the default gains queued as its first trial."""
-    if controller not in SEARCH_SPACES:
-        raise ValueError(
-            f"controller = {controller!r} is not allowed; allowed: {list(SEARCH_SPACES)}"
-        )
-    overrides = list(overrides or [])
-    name = study_name or f"{controller}-{objective}-{torque_limit:g}Nm-" + "-".join(overrides)
-    study = optuna.create_study(
-        study_name=name, storage=storage, direction="minimize", load_if_exists=True
-    )
-    # A resumed study must draw new points, not repeat the first session's.
-    reseed(study, seed)
-    study.set_user_attr("controller", controller)
-    study.set_user_attr("overrides", overrides)
-    study.set_user_attr("objective", objective)
-    study.set_user_attr("torque_limit_Nm", torque_limit)
-    if not any(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials):
-        # Start from the documented defaults, so the best can only improve on them.
-        defaults = load_config([f"controller={controller}"]).controller
-        study.enqueue_trial({key: float(defaults[key]) for key in SEARCH_SPACES[controller]})
-    return study
-
-
-def tune(
-    controller: str,
-    trials: int,
-    storage: str,
-    study_name: str | None = None,
-    overrides: list[str] | None = None,
-    objective: str = "position_err_rms_mm",
-    torque_limit: float = math.inf,
-    seed: int = 0,
-    progress_bar: bool = False,
-) -> optuna.Study:
-    """Run (or resume) the study and return it; ``progress_bar`` shows Optuna's bar (trials
-    done, time elapsed and left) on stderr."""
-    study = open_study(controller, storage, study_name, overrides, objective, torque_limit, seed)
-    study.optimize(
-        make_objective(controller, list(overrides or []), objective, torque_limit),
-        n_trials=trials,
-        show_progress_bar=progress_bar,
-    )
-    return study
-
-
-def run_worker(study_name: str, storage: str, trials: int, seed: int) -> int:
-    """One worker of a study that several processes share through its storage.
-
-    Parameters
-    ----------
-    study_name, storage : str
-        The study :func:`open_study` created.
-    trials : int
-        Trials this worker runs.
-    seed : int
-        The worker's own sampler seed (workers with one seed would propose the same gains).
-
-    Returns
-    -------
-    int
-        The number of trials in the study when this worker finished.
-    """
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = optuna.load_study(
-        study_name=study_name, storage=storage, sampler=optuna.samplers.TPESampler(seed=seed)
-    )
-    attrs = study.user_attrs
-    study.optimize(
-        make_objective(
-            attrs["controller"], attrs["overrides"], attrs["objective"], attrs["torque_limit_Nm"]
-        ),
-        n_trials=trials,
-    )
-    return len(study.trials)
+from prr_experiments.cli import tune_conditions
+from prr_experiments.tuning.conditions import ConditionError
+from prr_experiments.tuning.objective import trial_outcome
+from prr_experiments.tuning.record import TUNED_FILE, TunedFileError, read_tuned, write_tuned
+from prr_experiments.tuning.search_spaces import SEARCH_SPACES, edges
+from prr_experiments.tuning.study import (
+    TuningSpec,
+    best_feasible,
+    open_study,
+    run_worker,
+    tune,
+    tuned_result,
+)
 
 
 def split_trials(trials: int, workers: int) -> list[int]:
@@ -186,9 +64,10 @@ def tune_on_slurm(
 ) -> list[str]:
     """Run ``trials`` more trials of ``study`` as ``workers`` SLURM jobs sharing ``storage``.
 
-    Each job is a :func:`run_worker` (one core, 2 GB) with its own seed; the study's storage
-    must be reachable from every node (SQLite on a shared filesystem for a few workers, an
-    RDB server for many). Returns the ids of the workers' jobs.
+    Each job is a :func:`~prr_experiments.tuning.study.run_worker` (one core, 2 GB) with its
+    own seed; the study's storage must be reachable from every node (SQLite on a shared
+    filesystem for a few workers, an RDB server for many). Returns the ids of the workers'
+    jobs.
 
     Raises
     ------
@@ -230,35 +109,8 @@ def tune_on_slurm(
     return [job.job_id for job in jobs]
 
 
-def best_feasible(study: optuna.Study) -> optuna.trial.FrozenTrial | None:
-    feasible = [
-        t
-        for t in study.trials
-        if t.state == optuna.trial.TrialState.COMPLETE
-        and t.user_attrs.get("torque_excess_Nm", 1) <= 0
-    ]
-    return min(feasible, key=lambda t: t.value) if feasible else None
-
-
-def record(report_dir: Path, study: optuna.Study, best: optuna.trial.FrozenTrial) -> Path:
-    """Add this controller's best to ``<report_dir>/tuned.json``."""
-    path = Path(report_dir) / "tuned.json"
-    data = json.loads(path.read_text()) if path.exists() else {}
-    controller = study.user_attrs["controller"]
-    data[controller] = {
-        "study": study.study_name,
-        "trials": len(study.trials),
-        "objective": study.user_attrs["objective"],
-        "value": best.value,
-        "torque_limit_Nm": study.user_attrs["torque_limit_Nm"],
-        "overrides": study.user_attrs["overrides"],
-        "gains": best.params,
-        "metrics": {k: v for k, v in best.user_attrs.items() if k != "torque_excess_Nm"},
-    }
-    return write_json(path, data)
-
-
-def main(argv: list[str] | None = None) -> None:
+def build_parser() -> argparse.ArgumentParser:
+    """``prr-tune``'s options (the multi-condition ones: :mod:`.tune_conditions`)."""
     # The whole docstring as written (its first sentence spans two lines), less its markup.
     description = re.sub(r":func:`([^`]+)`", r"\1", __doc__).replace("``", "")
     parser = argparse.ArgumentParser(
@@ -284,63 +136,104 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--slurm-timeout-min", type=int, default=60, help="per worker")
     parser.add_argument("--slurm-poll-s", type=float, default=10.0, help="squeue poll period")
     parser.add_argument("overrides", nargs="*", help="prr-run overrides, e.g. payload=one_kg")
-    # Imported here: the multi-condition mode's modules import this one's PENALTY.
-    from prr_experiments.cli import tune_conditions
-
     tune_conditions.add_arguments(parser)
-    args = parser.parse_args(argv)
+    return parser
+
+
+def _check(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
+    """Refuse option values that no study can take (exit status 2)."""
     if args.trials < 1:
         parser.error(f"--trials = {args.trials} is not allowed: at least 1")
-    if args.storage.startswith("sqlite:///"):
-        Path(args.storage.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
     if args.slurm_workers < 0:
         parser.error(f"--slurm-workers = {args.slurm_workers} is not allowed: 0 or more")
     if args.slurm_workers and args.storage.startswith("sqlite:///:memory:"):
         parser.error("--storage = sqlite:///:memory: is not allowed with --slurm-workers")
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    if tune_conditions.wanted(args):
-        if args.slurm_workers:
-            parser.error("--slurm-workers is not allowed with --experiment or --condition")
-        tune_conditions.run(args, parser)
-        return
-    settings = (args.study, args.overrides, args.objective, args.torque_limit, args.seed)
-    if args.slurm_workers:
-        study = open_study(args.controller, args.storage, *settings)
-        tune_on_slurm(
-            study,
-            args.storage,
-            args.trials,
-            args.slurm_workers,
-            Path(args.storage.removeprefix("sqlite:///")).parent / "prr-tune-slurm"
-            if args.storage.startswith("sqlite:///")
-            else Path("outputs") / "prr-tune-slurm",
-            args.seed,
-            args.slurm_partition,
-            args.slurm_timeout_min,
-            args.slurm_poll_s,
-        )
-        study = optuna.load_study(study_name=study.study_name, storage=args.storage)
+    if tune_conditions.wanted(args) and args.slurm_workers:
+        parser.error("--slurm-workers is not allowed with --experiment or --condition")
+    if args.report is not None:
+        # Refused now, not after the trials: the record is added to what the file holds.
+        try:
+            read_tuned(args.report / TUNED_FILE)
+        except TunedFileError as error:
+            parser.error(f"--report = {args.report}: {error}")
+
+
+def _slurm_folder(storage: str) -> Path:
+    """Where the workers' logs go: beside an SQLite study, else under outputs/."""
+    if storage.startswith("sqlite:///"):
+        return Path(storage.removeprefix("sqlite:///")).parent / "prr-tune-slurm"
+    return Path("outputs") / "prr-tune-slurm"
+
+
+def _run(args: argparse.Namespace, spec: TuningSpec) -> optuna.Study:
+    """Run the trials here (with a progress bar) or as SLURM workers; the study after them."""
+    if not args.slurm_workers:
+        return tune(spec, args.trials, args.storage, args.study, args.seed, progress_bar=True)
+    study, _ = open_study(spec, args.storage, args.study, args.seed)
+    tune_on_slurm(
+        study,
+        args.storage,
+        args.trials,
+        args.slurm_workers,
+        _slurm_folder(args.storage),
+        args.seed,
+        args.slurm_partition,
+        args.slurm_timeout_min,
+        args.slurm_poll_s,
+    )
+    return optuna.load_study(study_name=study.study_name, storage=args.storage)
+
+
+def _report(args, spec: TuningSpec, study: optuna.Study, best: optuna.trial.FrozenTrial) -> None:
+    """Print the best trial: its gains, per condition or how to rerun it, gains at an edge."""
+    gains = ", ".join(f"{k}={v:.6g}" for k, v in best.params.items())
+    if spec.one_condition:
+        print(f"prr-tune: study {study.study_name!r}, {len(study.trials)} trials")
+        print(f"best {args.objective} = {best.value:.6g} with {gains}")
+        rerun = [*spec.conditions[0], *(f"controller.{k}={v!r}" for k, v in best.params.items())]
+        print(f"rerun it: prr-run controller={spec.controller} {shlex.join(rerun)}")
     else:
-        study = tune(args.controller, args.trials, args.storage, *settings, progress_bar=True)
+        print(
+            f"prr-tune: study {study.study_name!r}, {len(study.trials)} trials, "
+            f"{len(spec.conditions)} conditions"
+        )
+        print(
+            f"best mean normalized {args.objective} = {best.value:.6g} "
+            f"(reference: {args.reference}) with {gains}"
+        )
+        for index, value in enumerate(trial_outcome(best)["normalized_errors"]):
+            print(f"  condition #{index} ({' '.join(spec.conditions[index])}): {value:.4g}")
+    for gain, edge in edges(spec.controller, best.params).items():
+        low, high = SEARCH_SPACES[spec.controller][gain]
+        print(
+            f"AT THE EDGE: {gain} = {best.params[gain]:.4g} is at the {edge} end of its search "
+            f"range [{low:g}, {high:g}]: a wider range might do better"
+        )
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    _check(args, parser)
+    if args.storage.startswith("sqlite:///"):
+        Path(args.storage.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    try:
+        spec = tune_conditions.spec_from(args, parser)
+        study = _run(args, spec)
+    except ConditionError as error:
+        parser.exit(2, f"prr-tune: error: {error}\n")
     best = best_feasible(study)
     if best is None:
+        everywhere = "" if spec.one_condition else " on every condition"
         raise SystemExit(
             f"prr-tune: no feasible trial in {len(study.trials)} "
-            f"(torque limit {args.torque_limit} N*m)"
+            f"(torque limit {args.torque_limit} N*m{everywhere})"
         )
-    print(f"prr-tune: study {study.study_name!r}, {len(study.trials)} trials")
-    print(
-        f"best {args.objective} = {best.value:.6g} with "
-        + ", ".join(f"{k}={v:.6g}" for k, v in best.params.items())
-    )
-    print(
-        "rerun it: prr-run controller="
-        + args.controller
-        + " "
-        + " ".join([*args.overrides, *(f"controller.{k}={v!r}" for k, v in best.params.items())])
-    )
+    _report(args, spec, study, best)
     if args.report is not None:
-        print(f"recorded in {record(args.report, study, best)}")
+        path = write_tuned(args.report / TUNED_FILE, spec.controller, tuned_result(study, best))
+        print(f"recorded in {path}")
 
 
 if __name__ == "__main__":

@@ -1,25 +1,15 @@
 """The multi-condition mode of ``prr-tune`` (``--experiment <preset>`` or repeated
-``--condition "<overrides>"``): its options, and the run from the parsed command line. The
-work is in :mod:`prr_experiments.tuning`."""
+``--condition "<overrides>"``): its options, and what the command line tunes
+(:class:`~prr_experiments.tuning.study.TuningSpec`). The work is in
+:mod:`prr_experiments.tuning`."""
 
 from __future__ import annotations
 
 import argparse
 import shlex
 
-from prr_experiments.search_spaces import SEARCH_SPACES
-from prr_experiments.tuning.conditions import (
-    ConditionError,
-    override_conditions,
-    preset_conditions,
-)
-from prr_experiments.tuning.study import (
-    DEFAULT_REFERENCE,
-    OVERRIDE_SETS,
-    edges,
-    record_conditions,
-    tune_conditions,
-)
+from prr_experiments.tuning.conditions import override_conditions, preset_conditions
+from prr_experiments.tuning.study import DEFAULT_REFERENCE, OVERRIDE_SETS, TuningSpec
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -55,55 +45,25 @@ def wanted(args: argparse.Namespace) -> bool:
     return args.experiment is not None or args.condition is not None
 
 
-def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
-    """Tune over the conditions of ``args``, print the best and record it."""
+def spec_from(args: argparse.Namespace, parser: argparse.ArgumentParser) -> TuningSpec:
+    """What the command line tunes: the positional overrides as the one condition, or the
+    conditions of ``--experiment`` or ``--condition`` normalized by ``--reference``.
+
+    Raises
+    ------
+    ConditionError
+        If a condition cannot be built (:mod:`prr_experiments.tuning.conditions`).
+    """
+    settings = {"objective": args.objective, "torque_limit": args.torque_limit}
+    if not wanted(args):
+        return TuningSpec(args.controller, [list(args.overrides)], **settings)
     if args.experiment is not None and args.condition is not None:
         parser.error("give --experiment or --condition, not both")
-    try:
-        if args.experiment is not None:
-            conditions = preset_conditions(args.experiment, args.overrides)
-            label = args.experiment
-        else:
-            conditions = override_conditions(args.condition, args.overrides)
-            label = OVERRIDE_SETS
-        study = tune_conditions(
-            args.controller,
-            conditions,
-            args.trials,
-            args.storage,
-            args.study,
-            args.objective,
-            args.torque_limit,
-            args.seed,
-            shlex.split(args.reference),
-            label,
-        )
-    except ConditionError as error:
-        parser.exit(2, f"prr-tune: error: {error}\n")
-    from prr_experiments.cli.tune import best_feasible
-
-    best = best_feasible(study)
-    if best is None:
-        raise SystemExit(
-            f"prr-tune: no feasible trial in {len(study.trials)} "
-            f"(torque limit {args.torque_limit} N*m on every condition)"
-        )
-    print(
-        f"prr-tune: study {study.study_name!r}, {len(study.trials)} trials, "
-        f"{len(conditions)} conditions"
-    )
-    print(
-        f"best mean normalized {args.objective} = {best.value:.6g} "
-        f"(reference: {args.reference}) with "
-        + ", ".join(f"{k}={v:.6g}" for k, v in best.params.items())
-    )
-    for index, value in enumerate(best.user_attrs["normalized_errors"]):
-        print(f"  condition #{index} ({' '.join(conditions[index])}): {value:.4g}")
-    for gain, edge in edges(args.controller, best.params).items():
-        low, high = SEARCH_SPACES[args.controller][gain]
-        print(
-            f"AT THE EDGE: {gain} = {best.params[gain]:.4g} is at the {edge} end of its search "
-            f"range [{low:g}, {high:g}]: a wider range might do better"
-        )
-    if args.report is not None:
-        print(f"recorded in {record_conditions(args.report, study, best)}")
+    if args.experiment is not None:
+        conditions = preset_conditions(args.experiment, args.overrides)
+        label = args.experiment
+    else:
+        conditions = override_conditions(args.condition, args.overrides)
+        label = OVERRIDE_SETS
+    reference = shlex.split(args.reference)
+    return TuningSpec(args.controller, conditions, reference=reference, label=label, **settings)

@@ -18,7 +18,8 @@ from prr_experiments.reports.analysis import (
 )
 from prr_experiments.reports.render import Section
 from prr_experiments.reports.units import config_unit, metric_unit, with_unit
-from prr_experiments.search_spaces import EDGE_FACTOR, SEARCH_SPACES, edge_of_range
+from prr_experiments.tuning.record import TunedResult
+from prr_experiments.tuning.search_spaces import EDGE_FACTOR, SEARCH_SPACES, edge_of_range
 
 #: A change of the ratio smaller than this is "no difference".
 NEGLIGIBLE = 0.01
@@ -30,7 +31,9 @@ def percent(ratio: float) -> str:
     return f"{abs(change):.1f} % {'smaller' if change >= 0 else 'larger'}"
 
 
-def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) -> list[str]:
+def main_finding(
+    pairs: pd.DataFrame, breakdown: list[str], tuned: dict[str, TunedResult] | None
+) -> list[str]:
     """The report's answer in a few paragraphs.
 
     Parameters
@@ -75,17 +78,15 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
             text += " The benefit depends on " + "; ".join(effects) + "."
         lines.append(text)
     if tuned is not None and len(tuned) > 1:
-        ordered = sorted(tuned.items(), key=lambda item: item[1]["value"])
-        best_value = ordered[0][1]["value"]
-        objective = ordered[0][1]["objective"]
+        ordered = sorted(tuned.items(), key=lambda item: item[1].value)
+        best_value = ordered[0][1].value
+        objective = ordered[0][1].objective
         unit = metric_unit(objective)
         lines.append(
             "With each controller's gains tuned under the same torque limit, the "
             f"{objective} is "
-            + ", ".join(
-                f"{name} {with_unit(entry['value'], unit, '.4g')}" for name, entry in ordered
-            )
-            + f": the worst is {ordered[-1][1]['value'] / best_value:.2f} times the best."
+            + ", ".join(f"{name} {with_unit(entry.value, unit, '.4g')}" for name, entry in ordered)
+            + f": the worst is {ordered[-1][1].value / best_value:.2f} times the best."
         )
     return lines
 
@@ -195,12 +196,12 @@ def controller_sentences(frame: pd.DataFrame) -> list[str]:
     return lines
 
 
-def gains_at_edges(tuned: dict) -> list[str]:
+def gains_at_edges(tuned: dict[str, TunedResult]) -> list[str]:
     """``"<controller> <gain> = <value> (range <low> to <high>)"`` for each tuned gain at the
-    edge of its search range (:func:`prr_experiments.search_spaces.edge_of_range`)."""
+    edge of its search range (:func:`prr_experiments.tuning.search_spaces.edge_of_range`)."""
     edges = []
     for controller, entry in tuned.items():
-        for gain, value in entry["gains"].items():
+        for gain, value in entry.gains.items():
             if edge_of_range(controller, gain, value):
                 low, high = SEARCH_SPACES[controller][gain]
                 unit = config_unit(f"controller.{gain}")
@@ -211,14 +212,14 @@ def gains_at_edges(tuned: dict) -> list[str]:
     return edges
 
 
-def tuned_section(tuned: dict) -> Section:
+def tuned_section(tuned: dict[str, TunedResult]) -> Section:
     """ "Each controller at its best": the ``prr-tune`` results, best first.
 
     Parameters
     ----------
-    tuned : dict
-        ``tuned.json``: for each controller, its study's best trial (see
-        :func:`prr_experiments.cli.tune.record`).
+    tuned : dict of str to TunedResult
+        ``tuned.json``: for each controller, its study's best trial
+        (:class:`prr_experiments.tuning.record.TunedResult`).
 
     Returns
     -------
@@ -232,20 +233,20 @@ def tuned_section(tuned: dict) -> Section:
         "at fixed gains, is the fair comparison of the controllers."
     )
     rows = []
-    for controller, entry in sorted(tuned.items(), key=lambda item: item[1]["value"]):
-        metrics = entry["metrics"]
+    for controller, entry in sorted(tuned.items(), key=lambda item: item[1].value):
+        metrics = entry.metrics
         rows.append(
             {
                 "controller": controller,
-                "conditions": " ".join(entry["overrides"]) or "paper experiment",
-                "trials": entry["trials"],
-                "torque limit (N*m)": entry["torque_limit_Nm"],
-                entry["objective"]: entry["value"],
+                "conditions": " ".join(entry.overrides) or "paper experiment",
+                "trials": entry.trials,
+                "torque limit (N*m)": entry.torque_limit_Nm,
+                entry.objective: entry.value,
                 "abs x max (mm)": abs(metrics["x_err_max_mm"]),
                 "abs y max (mm)": abs(metrics["y_err_max_mm"]),
                 "abs phi max (deg)": abs(metrics["phi_err_max_deg"]),
                 "max torque (N*m)": metrics["torque_max_Nm"],
-                "gains": ", ".join(f"{k}={v:.4g}" for k, v in entry["gains"].items()),
+                "gains": ", ".join(f"{k}={v:.4g}" for k, v in entry.gains.items()),
             }
         )
     edges = gains_at_edges(tuned)
@@ -254,19 +255,19 @@ def tuned_section(tuned: dict) -> Section:
             f"- At the edge of the search range (within a factor {EDGE_FACTOR:g} of a bound; a "
             "wider range might do better): " + "; ".join(edges) + "."
         )
-    synchronization = tuned.get("as", {}).get("gains", {}).get("Gamma")
+    synchronization = tuned["as"].gains.get("Gamma") if "as" in tuned else None
     if synchronization is not None and edge_of_range("as", "Gamma", synchronization) == "low":
         section.blocks.append(
             f"- The tuned A-S has Gamma = {with_unit(synchronization, config_unit('controller.Gamma'), '.3g')}, the bottom of its range: under "
             "these conditions the tuner switches the synchronization term off."
         )
-    trials = sorted({entry["trials"] for entry in tuned.values()})
+    trials = sorted({entry.trials for entry in tuned.values()})
     section.blocks.append(
         f"- With {', '.join(map(str, trials))} trials per controller, differences of a few "
         "percent between the tuned controllers may not survive more trials."
     )
     if len(rows) > 1:
-        objective = next(iter(tuned.values()))["objective"]
+        objective = next(iter(tuned.values())).objective
         unit = metric_unit(objective)
         best, runner_up = rows[0], rows[1]
         section.blocks.append(

@@ -25,6 +25,8 @@ import yaml
 
 from prr_experiments.io import JOB_FAILURE_FILE, METRICS_FILE
 from prr_experiments.reports.analysis import BENEFIT_METRICS, HEADLINE, MAGNITUDES
+from prr_experiments.tuning import record as tuning_record
+from prr_experiments.tuning.record import TunedResult
 
 CONFIG = Path(".hydra") / "config.yaml"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
@@ -390,21 +392,16 @@ def _job_order(name: str) -> tuple[float, str]:
         return math.inf, name
 
 
-def read_tuned(path: Path) -> dict | None:
-    """The ``prr-tune`` results recorded in ``path`` (``tuned.json``), None if there are none.
+def read_tuned(path: Path) -> dict[str, TunedResult] | None:
+    """The ``prr-tune`` results recorded in ``path`` (``tuned.json``), None if there are none
+    (:func:`prr_experiments.tuning.record.read_tuned`).
 
     Raises
     ------
     TunedResultsError
-        If the file exists but is not a JSON object.
+        If the file exists but is not a ``tuned.json`` record.
     """
-    path = Path(path)
-    if not path.exists():
-        return None
     try:
-        tuned = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as error:
-        raise TunedResultsError(f"{path} cannot be read as JSON: {_one_line(error)}") from error
-    if not isinstance(tuned, dict):
-        raise TunedResultsError(f"{path} is not a JSON object (it {_what_it_holds(tuned)})")
-    return tuned
+        return tuning_record.read_tuned(path)
+    except tuning_record.TunedFileError as error:
+        raise TunedResultsError(str(error)) from error

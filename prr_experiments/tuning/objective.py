@@ -1,102 +1,142 @@
-"""The objective of a multi-condition tuning, as pure functions.
+"""The Optuna objective of ``prr-tune``, one for one condition or many.
 
-**Normalized error.** In each condition ``c`` and replicate ``r`` the tuned controller's error
-``e[c, r]`` (the ``--objective`` metric, e.g. ``position_err_rms_mm``) is divided by the error
-of a fixed reference controller ``e_ref[c, r]`` on the same condition and seeds (by default PD
-at its documented gains). The objective is the mean over conditions of each condition's mean
-over its replicates::
-
-    J = mean_c ( mean_r  |e[c, r]| / |e_ref[c, r]| )
-
-Why a reference controller, not the move's size: conditions differ by orders of magnitude in
-how hard they are (the paper's 20 ms move against a slow one, a 20 N step against none); a sum
-of raw errors, or of errors divided by the move, would be the hardest condition's error alone.
-Divided by what a fixed controller achieves there, every condition weighs the same, ``J = 1``
-means "as good as the reference on average", and the value is comparable between the tuned
-controllers because the reference is the same for all of them. Each condition weighs the same
-however many replicates it has (the inner mean).
+A trial proposes the controller's gains with the sampled-data cap of every condition
+(:func:`propose_gains`), runs the controller with them on each condition in turn (a copy of
+the condition's composition with the gains set,
+:meth:`.composition.ComposedCondition.with_gains`), and scores the mean
+over conditions of each condition's mean over replicates of ``|error|``, divided by the
+reference controller's error on the same condition and seeds when the study has a reference
+(:mod:`.normalization`). The torque excess over every condition and replicate is the
+constraint (feasible when <= 0). One condition that fails (diverges, is not a valid config)
+fails the trial with :data:`PENALTY`; the conditions after it are not run.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
-import numpy as np
+import optuna
+
+from prr_experiments.tuning.composition import ComposedCondition
+from prr_experiments.tuning.normalization import mean_normalized_error, normalized_errors
+from prr_experiments.tuning.runs import (
+    SIGNED_MAXIMA,
+    ConditionResult,
+    largest_magnitude,
+    run_condition,
+)
+from prr_experiments.tuning.search_spaces import SampledDataBound, suggest_gains
+
+#: The objective and the torque excess (N*m) of a failed trial: worse than any completed one.
+PENALTY = 1e6
+#: The user attribute that holds what a trial measured: ``status`` (and ``reason`` when it
+#: failed), and when it completed ``torque_max_Nm``, the signed maxima (largest magnitude over
+#: every condition and replicate), ``errors`` (per condition and replicate) and, normalized,
+#: ``normalized_errors`` (per condition).
+OUTCOME = "outcome"
+#: The trial's constraint: peak motor torque over every condition and replicate minus the
+#: limit (N*m).
+TORQUE_EXCESS = "torque_excess_Nm"
 
 
-class NormalizationError(ValueError):
-    """The reference errors cannot normalize (a zero or non-finite reference error)."""
+def propose_gains(
+    trial: optuna.Trial, controller: str, bounds: Sequence[SampledDataBound]
+) -> dict[str, float]:
+    """The trial's gains: log-uniform in the controller's ranges, each capped so that the
+    velocity ratio stays within the tuning margin on every condition's ``bounds``
+    (:func:`~prr_experiments.tuning.search_spaces.suggest_gains`)."""
+    return suggest_gains(
+        controller,
+        lambda name, low, high: trial.suggest_float(name, low, high, log=True),
+        bounds,
+    )
 
 
-def check_references(references: Sequence[Sequence[float]], labels: Sequence[str]) -> None:
-    """Refuse reference errors that cannot divide.
+class TrialObjective:
+    """The objective ``study.optimize`` calls, on conditions composed once for the study.
 
     Parameters
     ----------
-    references : sequence of sequence of float
-        ``references[c][r]``, the reference controller's error in condition ``c``, replicate
-        ``r``.
-    labels : sequence of str
-        A label per condition, for the message.
+    controller : str
+        The tuned controller (a key of
+        :data:`~prr_experiments.tuning.search_spaces.SEARCH_SPACES`).
+    conditions : sequence of ComposedCondition
+        The tuned conditions (:func:`~prr_experiments.tuning.composition.compose_conditions`).
+    references : list of list of float, or None
+        The reference controller's error per condition and replicate; None: not normalized.
+    objective : str
+        The metric (a key of :func:`~prr_experiments.metrics.run_metrics`).
+    torque_limit : float
+        Peak motor torque allowed on every condition and replicate (N*m).
 
-    Raises
-    ------
-    NormalizationError
-        If a condition has no replicate or a reference error is zero or not finite.
-    """
-    for label, values in zip(labels, references, strict=True):
-        values = np.abs(np.asarray(values, dtype=float))
-        if values.size == 0:
-            raise NormalizationError(f"condition {label}: the reference has no replicate")
-        bad = ~np.isfinite(values) | (values == 0.0)
-        if bad.any():
-            raise NormalizationError(
-                f"condition {label}: the reference error is {float(values[bad][0])!r} in replicate "
-                f"{int(np.flatnonzero(bad)[0])}; allowed: a finite, nonzero error (choose "
-                "another --reference or another --objective)"
-            )
-
-
-def normalized_errors(
-    errors: Sequence[Sequence[float]], references: Sequence[Sequence[float]]
-) -> np.ndarray:
-    """Each condition's mean over replicates of ``|error| / |reference error|``.
-
-    Parameters
+    Attributes
     ----------
-    errors, references : sequence of sequence of float
-        ``errors[c][r]`` and ``references[c][r]``: the tuned and the reference controller's
-        error in condition ``c``, replicate ``r`` (same seeds).
-
-    Returns
-    -------
-    numpy.ndarray, shape (conditions,)
-        The normalized error of each condition (dimensionless).
-
-    Raises
-    ------
-    ValueError
-        If the numbers of conditions or of a condition's replicates differ.
+    simulation_s : dict of int to float
+        Per trial number, the wall time its simulations took (s): the rest of the trial's
+        time is the tuner's overhead (:mod:`.overhead`).
     """
-    if len(errors) != len(references):
-        raise ValueError(
-            f"{len(errors)} conditions of errors and {len(references)} of references: one each"
-        )
-    out = np.empty(len(errors))
-    for c, (error, reference) in enumerate(zip(errors, references, strict=True)):
-        error = np.abs(np.asarray(error, dtype=float))
-        reference = np.abs(np.asarray(reference, dtype=float))
-        if error.shape != reference.shape:
-            raise ValueError(
-                f"condition {c}: {error.size} replicates of errors and {reference.size} of "
-                "references: the same replicates for both"
-            )
-        out[c] = float(np.mean(error / reference))
-    return out
+
+    def __init__(
+        self,
+        controller: str,
+        conditions: Sequence[ComposedCondition],
+        references: list[list[float]] | None,
+        objective: str,
+        torque_limit: float,
+    ):
+        self.controller = controller
+        self.conditions = list(conditions)
+        self.bounds = [condition.bound for condition in self.conditions]
+        self.references = references
+        self.objective = objective
+        self.torque_limit = torque_limit
+        self.simulation_s: dict[int, float] = {}
+
+    def __call__(self, trial: optuna.Trial) -> float:
+        gains = propose_gains(trial, self.controller, self.bounds)
+        results: list[ConditionResult] = []
+        self.simulation_s[trial.number] = 0.0
+        for condition in self.conditions:
+            result = run_condition(condition.with_gains(gains), self.objective)
+            self.simulation_s[trial.number] += result.simulation_s
+            if result.status != "completed":
+                return _failed(trial, condition, result)
+            results.append(result)
+        return self._scored(trial, results)
+
+    def _scored(self, trial: optuna.Trial, results: list[ConditionResult]) -> float:
+        errors = [result.errors for result in results]
+        torque = max(result.torque_max_Nm for result in results)
+        outcome = {"status": "completed", "torque_max_Nm": torque, "errors": errors}
+        if self.references is not None:
+            outcome["normalized_errors"] = normalized_errors(errors, self.references).tolist()
+        for key in SIGNED_MAXIMA:
+            outcome[key] = largest_magnitude([result.maxima[key] for result in results])
+        _record(trial, outcome, torque - self.torque_limit)
+        return mean_normalized_error(errors, self.references)
 
 
-def mean_normalized_error(
-    errors: Sequence[Sequence[float]], references: Sequence[Sequence[float]]
-) -> float:
-    """The objective ``J``: the mean over conditions of :func:`normalized_errors`."""
-    return float(np.mean(normalized_errors(errors, references)))
+def _record(trial: optuna.Trial, outcome: dict, excess: float) -> None:
+    """Store the trial's :data:`OUTCOME` and its torque excess (the constraint): two writes,
+    as each write is a transaction of the storage (tens of ms on a busy disk)."""
+    trial.set_user_attr(OUTCOME, outcome)
+    trial.set_constraint(TORQUE_EXCESS, excess)
+
+
+def _failed(trial: optuna.Trial, condition: ComposedCondition, result: ConditionResult) -> float:
+    """Record why the trial failed on ``condition`` and return :data:`PENALTY`."""
+    reason = f"condition {condition.label}: {result.reason}"
+    _record(trial, {"status": result.status, "reason": reason}, PENALTY)
+    return PENALTY
+
+
+def trial_outcome(trial: optuna.trial.FrozenTrial) -> dict:
+    """What :class:`TrialObjective` recorded of a trial (:data:`OUTCOME`)."""
+    # Trials of studies made before the outcome was one attribute have each key on its own.
+    return trial.user_attrs.get(OUTCOME, trial.user_attrs)
+
+
+def torque_excess(trial: optuna.trial.FrozenTrial) -> float:
+    """The trial's peak torque over the limit (N*m; feasible when <= 0), inf if not set."""
+    return trial.constraints.get(TORQUE_EXCESS, math.inf)

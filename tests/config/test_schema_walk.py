@@ -18,14 +18,14 @@ from hydra._internal.config_loader_impl import ConfigLoaderImpl
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import OmegaConf
 
-from prr_experiments.cli.overrides import (
+from prr_experiments.config.build import ConfigError
+from prr_experiments.experiment import load_config, run_experiment
+from prr_experiments.overrides import (
     COMPOSITION_ERRORS,
     check_overrides,
     explain,
     option_schemas,
 )
-from prr_experiments.config.build import ConfigError
-from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.sim.records import RunStatus
 
 #: What a user might type by mistake, as Hydra override values.

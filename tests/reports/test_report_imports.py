@@ -5,7 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from prr_experiments.search_spaces import SEARCH_SPACES
+from prr_experiments.tuning.search_spaces import SEARCH_SPACES
 
 COMMITTED_TUNED = Path(__file__).resolve().parents[2] / "reports" / "sync-benefit" / "tuned.json"
 

@@ -1,33 +1,64 @@
+"""The sampled-data cap of every trial: no trial of a study, on one condition or several,
+proposes gains whose velocity ratio exceeds the tuning margin on any of its conditions."""
+
 import math
 
-import numpy as np
+import optuna
 import pytest
 
-from prr_experiments.tuning.objective import (
-    NormalizationError,
-    check_references,
-    mean_normalized_error,
-    normalized_errors,
-)
+from prr_experiments.sampled_limit import TUNING_MARGIN
+from prr_experiments.tuning.composition import compose_conditions
+from prr_experiments.tuning.conditions import preset_conditions
+from prr_experiments.tuning.objective import propose_gains, trial_outcome
+from prr_experiments.tuning.search_spaces import SEARCH_SPACES, worst_velocity_ratio
+from prr_experiments.tuning.study import TuningSpec, tune
+
+TRIALS = 80  # TPE's 10 random start-up trials, then 70 of its own
 
 
-def test_each_condition_weighs_the_same_whatever_its_replicates():
-    # Condition 0: one replicate, 2 / 4 = 0.5. Condition 1: three replicates,
-    # (1/1 + 3/1 + 2/4) / 3 = 1.5. J = (0.5 + 1.5) / 2 = 1 (not the mean of all four ratios,
-    # (0.5 + 1 + 3 + 0.5) / 4 = 1.25). Signs are dropped (signed maxima).
-    errors = [[2.0], [1.0, -3.0, 2.0]]
-    references = [[4.0], [1.0, 1.0, -4.0]]
-    assert normalized_errors(errors, references) == pytest.approx([0.5, 1.5])
-    assert mean_normalized_error(errors, references) == pytest.approx(1.0)
+@pytest.fixture(scope="module")
+def study_bounds():
+    """The bounds of the robustness study's training conditions (all eight at 10 kHz, on the
+    same robot), of the first alone, and of conditions at three rates and on two moves."""
+    composed = compose_conditions("as", preset_conditions("robustness_train"))
+    bounds = [condition.bound for condition in composed]
+    mixed = [["sim.control_rate=2500"], ["sim.control_rate=5000", "condition=circle_nominal"], []]
+    mixed = [condition.bound for condition in compose_conditions("as", mixed)]
+    return {"several": bounds, "one": bounds[:1], "mixed": mixed}
 
 
-def test_mismatched_shapes_and_unusable_references_are_refused():
-    with pytest.raises(ValueError, match="2 conditions of errors and 1 of references"):
-        normalized_errors([[1.0], [1.0]], [[1.0]])
-    with pytest.raises(ValueError, match="condition 0: 2 replicates of errors and 1"):
-        normalized_errors([[1.0, 2.0]], [[1.0]])
-    with pytest.raises(NormalizationError, match=r"condition b: the reference error is 0\.0 in"):
-        check_references([[1.0], [2.0, 0.0]], ["a", "b"])
-    with pytest.raises(NormalizationError, match="is nan in replicate 0"):
-        check_references([[math.nan]], ["a"])
-    check_references([np.array([1e-9, 3.0])], ["a"])  # small but nonzero is fine
+@pytest.mark.parametrize("controller", sorted(SEARCH_SPACES))
+@pytest.mark.parametrize("conditions", ["one", "several", "mixed"])
+def test_a_real_sampler_never_proposes_gains_above_the_cap(study_bounds, controller, conditions):
+    bounds = study_bounds[conditions]
+    space = SEARCH_SPACES[controller]
+    # Uncapped, the ranges reach past the limit (twice it): the cap keeps trials stable.
+    assert worst_velocity_ratio(controller, {k: high for k, (_, high) in space.items()}, bounds) > 2
+    study = optuna.create_study(sampler=optuna.samplers.TPESampler(seed=3))
+    ratios = []
+    for _ in range(TRIALS):
+        trial = study.ask()
+        gains = propose_gains(trial, controller, bounds)
+        assert gains == trial.params
+        for name, value in gains.items():
+            assert space[name][0] <= value <= space[name][1], name
+        ratios.append(worst_velocity_ratio(controller, gains, bounds))
+        # Reward large gains, so that TPE presses against the caps.
+        study.tell(trial, -sum(math.log(value) for value in gains.values()))
+    assert max(ratios) <= TUNING_MARGIN * (1 + 1e-9)
+    assert max(ratios) > 0.5 * TUNING_MARGIN  # the caps were reached for, not avoided
+
+
+@pytest.mark.parametrize("reference", [None, ["controller=pd"]])
+def test_every_trial_of_a_study_respects_the_cap_of_each_condition(tmp_path, reference):
+    # At 1 and 2 kHz PD's K_d range (10 to 1e6 N s/m) is 20 times past the limit at its top:
+    # random gains from the raw ranges would exceed it in most trials.
+    conditions = [["sim.control_rate=1000"], ["payload=one_kg", "sim.control_rate=2000"]]
+    spec = TuningSpec("pd", conditions, reference=reference)
+    study = tune(spec, 6, f"sqlite:///{tmp_path}/tune.db", seed=1)
+    bounds = [condition.bound for condition in compose_conditions("pd", conditions)]
+    assert worst_velocity_ratio("pd", {"K_p": 1e3, "K_d": 1e6}, bounds) > 10
+    assert len(study.trials) == 6
+    for trial in study.trials:
+        assert worst_velocity_ratio("pd", trial.params, bounds) <= TUNING_MARGIN * (1 + 1e-9)
+        assert trial_outcome(trial)["status"] == "completed"

@@ -7,9 +7,10 @@ from prr_experiments.cli.tune import main
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.reports.findings import tuned_section
 from prr_experiments.reports.load import read_tuned
-from prr_experiments.search_spaces import SEARCH_SPACES
 from prr_experiments.tuning.conditions import ConditionError
-from prr_experiments.tuning.study import tune_conditions
+from prr_experiments.tuning.objective import trial_outcome
+from prr_experiments.tuning.search_spaces import SEARCH_SPACES
+from prr_experiments.tuning.study import TuningSpec, open_study, spec_of, tune
 
 # Two tiny conditions (the paper's 30 ms run): one deterministic, one with two noise
 # replicates at 5 kHz.
@@ -76,6 +77,52 @@ def test_objective_is_the_mean_normalized_error_and_the_study_resumes(tmp_path, 
     assert all(t.params not in first for t in resumed.trials[3:])  # new points, not repeats
     assert resumed.user_attrs["reference_errors"] == references
     assert json.loads((tmp_path / "tuned.json").read_text())["pd"]["trials"] == 5
-    # Resuming it with other conditions is refused.
+    # Resuming it with other conditions, or without the reference, is refused.
+    changed = TuningSpec("pd", [["payload=none"]], torque_limit=40.0, reference=["controller=pd"])
     with pytest.raises(ConditionError, match="was created with conditions"):
-        tune_conditions("pd", [["payload=none"]], 1, storage, "pd-two", torque_limit=40.0)
+        open_study(changed, storage, "pd-two")
+    unnormalized = TuningSpec("pd", [c.split() for c in CONDITIONS], torque_limit=40.0)
+    with pytest.raises(ConditionError, match="was created with reference = \\['controller=pd'\\]"):
+        open_study(unnormalized, storage, "pd-two")
+
+
+def test_one_condition_is_the_one_element_list_of_conditions(tmp_path):
+    """The single-condition mode is the many-condition objective on one condition: its value
+    is the metric prr-run writes, and normalized by a reference, the same trials' values are
+    that metric over the reference's."""
+    storage = f"sqlite:///{tmp_path}/tune.db"
+    condition = ["payload=one_kg"]
+    raw = tune(TuningSpec("pd", [condition], torque_limit=40.0), 3, storage, "raw", seed=3)
+    spec = TuningSpec("pd", [condition], torque_limit=40.0, reference=["controller=pd"])
+    normalized = tune(spec, 3, storage, "normalized", seed=3)
+    (reference,) = _replicate_errors([*condition, "controller=pd"])
+    assert normalized.user_attrs["reference_errors"] == [[reference]]
+    for one, listed in zip(raw.trials, normalized.trials, strict=True):
+        assert one.params == listed.params  # the same sampler, bounds and seed
+        gains = [f"controller.{k}={v!r}" for k, v in one.params.items()]
+        assert [one.value] == _replicate_errors([*condition, "controller=pd", *gains])
+        assert listed.value == one.value / reference
+        assert trial_outcome(listed)["normalized_errors"] == [listed.value]
+    assert raw.study_name == "raw" and spec_of(raw).one_condition
+    assert not spec_of(normalized).one_condition
+
+
+def test_a_one_condition_study_refuses_other_overrides_and_reads_old_studies(tmp_path):
+    storage = f"sqlite:///{tmp_path}/tune.db"
+    tune(TuningSpec("pd", [["payload=one_kg"]]), 1, storage, "one", seed=0)
+    with pytest.raises(
+        ConditionError, match=r"was created with conditions = \[\['payload=one_kg'\]\]"
+    ):
+        open_study(TuningSpec("pd", [["payload=none"]]), storage, "one")
+    # A single-condition study made before the two modes were one kept only its overrides.
+    old = optuna.create_study(study_name="old", storage=storage)
+    for key, value in {
+        "controller": "pd",
+        "overrides": ["payload=one_kg"],
+        "objective": "position_err_rms_mm",
+        "torque_limit_Nm": 25.0,
+    }.items():
+        old.set_user_attr(key, value)
+    assert spec_of(old) == TuningSpec("pd", [["payload=one_kg"]], torque_limit=25.0)
+    study, _ = open_study(TuningSpec("pd", [["payload=one_kg"]], torque_limit=25.0), storage, "old")
+    assert study.study_name == "old"

@@ -8,8 +8,8 @@ Shared by ``prr-tune`` and the sweep report; it imports nothing but the standard
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Literal
+from collections.abc import Callable, Sequence
+from typing import Literal, NamedTuple
 
 from prr_experiments.sampled_limit import TUNING_MARGIN, velocity_gain, zoh_ratios
 
@@ -41,6 +41,21 @@ SAMPLING_ORDER: dict[str, tuple[str, ...]] = {
 EDGE_FACTOR = 1.25
 
 
+class SampledDataBound(NamedTuple):
+    """What the sampled-data limit of one tuned condition depends on (``docs/controllers.md``).
+
+    Parameters
+    ----------
+    period : float
+        The control period ``T`` (s).
+    mass : float
+        The reflected mass of the lightest joint-space mode along the reference ``m`` (kg).
+    """
+
+    period: float
+    mass: float
+
+
 def edge_of_range(controller: str, gain: str, value: float) -> Literal["low", "high"] | None:
     """Which bound of its search range a tuned gain is close to, if any.
 
@@ -68,6 +83,13 @@ def edge_of_range(controller: str, gain: str, value: float) -> Literal["low", "h
     return None
 
 
+def edges(controller: str, gains: dict[str, float]) -> dict[str, str]:
+    """The gains at an edge of their search range: gain -> ``"low"`` or ``"high"``
+    (:func:`edge_of_range`)."""
+    flagged = {gain: edge_of_range(controller, gain, value) for gain, value in gains.items()}
+    return {gain: edge for gain, edge in flagged.items() if edge is not None}
+
+
 def velocity_ratio(controller: str, gains: dict[str, float], period: float, mass: float) -> float:
     """The velocity ratio of :func:`prr_experiments.sampled_limit.zoh_ratios` (stable below 1)
     of ``controller``'s ``gains`` (PD: ``K_d`` is the velocity gain, no model term)."""
@@ -78,19 +100,30 @@ def velocity_ratio(controller: str, gains: dict[str, float], period: float, mass
     return zoh_ratios(damping, 0.0, gains["Lambda"], period, mass)[0]
 
 
-def _capped_high(controller: str, name: str, sampled: dict, period: float, mass: float) -> float:
-    """The largest value of gain ``name`` (within its range) whose velocity ratio, with the
-    gains ``sampled`` so far and the lower bounds of the rest, is at most the tuning margin.
+def worst_velocity_ratio(
+    controller: str, gains: dict[str, float], bounds: Sequence[SampledDataBound]
+) -> float:
+    """The largest :func:`velocity_ratio` of ``gains`` over the conditions' ``bounds``: below
+    1, the limit that bites first (``a < 2``) holds on every condition."""
+    return max(velocity_ratio(controller, gains, period, mass) for period, mass in bounds)
+
+
+def _capped_high(
+    controller: str, name: str, sampled: dict, bounds: Sequence[SampledDataBound]
+) -> float:
+    """The largest value of gain ``name`` (within its range) whose velocity ratio on every
+    condition, with the gains ``sampled`` so far and the lower bounds of the rest, is at most
+    the tuning margin.
 
     The velocity gain grows with every gain, so the ratio is monotone and bisection (in log
     space) finds the bound; the earlier gains' caps keep it at or above the lower bound.
     """
     space = SEARCH_SPACES[controller]
     low, high = space[name]
-    trial = {gain: bounds[0] for gain, bounds in space.items()} | sampled
+    trial = {gain: gain_range[0] for gain, gain_range in space.items()} | sampled
 
     def ratio(value: float) -> float:
-        return velocity_ratio(controller, trial | {name: value}, period, mass)
+        return worst_velocity_ratio(controller, trial | {name: value}, bounds)
 
     if ratio(high) <= TUNING_MARGIN or ratio(low) > TUNING_MARGIN:
         return high if ratio(high) <= TUNING_MARGIN else low
@@ -107,22 +140,22 @@ def _capped_high(controller: str, name: str, sampled: dict, period: float, mass:
 def suggest_gains(
     controller: str,
     suggest: Callable[[str, float, float], float],
-    period: float | None = None,
-    mass: float | None = None,
+    bounds: Sequence[SampledDataBound] = (),
 ) -> dict[str, float]:
     """Sample one trial's gains, each by ``suggest(name, low, high)`` (Optuna's
     ``trial.suggest_float(name, low, high, log=True)`` in ``prr-tune``).
 
-    With ``period`` (s) and ``mass`` (kg, the lightest joint-space mode), every gain's upper
+    With ``bounds`` (one :class:`SampledDataBound` per tuned condition), every gain's upper
     bound is capped in :data:`SAMPLING_ORDER` so that the trial stays within
     :data:`~prr_experiments.sampled_limit.TUNING_MARGIN` of the sampled-data limit
-    (``docs/controllers.md``): no trial is spent on gains that diverge under the zero-order
-    hold. Returns the gains in :data:`SEARCH_SPACES` order.
+    (``docs/controllers.md``) on every condition: no trial is spent on gains that diverge
+    under the zero-order hold. Without, the ranges are :data:`SEARCH_SPACES`'. Returns the
+    gains in :data:`SEARCH_SPACES` order.
     """
     gains: dict[str, float] = {}
     for name in SAMPLING_ORDER[controller]:
         low, high = SEARCH_SPACES[controller][name]
-        if period is not None and mass is not None:
-            high = _capped_high(controller, name, gains, period, mass)
+        if bounds:
+            high = _capped_high(controller, name, gains, bounds)
         gains[name] = suggest(name, low, high)
     return {name: gains[name] for name in SEARCH_SPACES[controller]}
