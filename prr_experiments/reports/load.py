@@ -33,6 +33,8 @@ from prr_experiments.reports.jobs import (
     job_order,
 )
 from prr_experiments.reports.provenance import SweepProvenance, read_provenance
+from prr_experiments.tuning import record as tuning_record
+from prr_experiments.tuning.record import TunedResult
 
 #: The metrics a completed run must carry: the report compares, ranks and tabulates them.
 REQUIRED_METRICS = tuple(
@@ -292,21 +294,16 @@ def collect(sweep_dir: Path) -> SweepRuns:
     )
 
 
-def read_tuned(path: Path) -> dict | None:
-    """The ``prr-tune`` results recorded in ``path`` (``tuned.json``), None if there are none.
+def read_tuned(path: Path) -> dict[str, TunedResult] | None:
+    """The ``prr-tune`` results recorded in ``path`` (``tuned.json``), None if there are none
+    (:func:`prr_experiments.tuning.record.read_tuned`).
 
     Raises
     ------
     TunedResultsError
-        If the file exists but is not a JSON object.
+        If the file exists but is not a ``tuned.json`` record.
     """
-    path = Path(path)
-    if not path.exists():
-        return None
     try:
-        tuned = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as error:
-        raise TunedResultsError(f"{path} cannot be read as JSON: {_one_line(error)}") from error
-    if not isinstance(tuned, dict):
-        raise TunedResultsError(f"{path} is not a JSON object (it {_what_it_holds(tuned)})")
-    return tuned
+        return tuning_record.read_tuned(path)
+    except tuning_record.TunedFileError as error:
+        raise TunedResultsError(str(error)) from error
