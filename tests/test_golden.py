@@ -65,7 +65,8 @@ CASES: dict[str, list[str]] = {
         "sim.sensor.position_noise=1e-6",
         "sim.sensor.velocity_noise=1e-4",
     ],
-    "study_condition": ["condition=circle_step_leg2", "arm=matched_tuned", "sim.duration=0.1"],
+    # A study condition with a fixed arm (a tuned arm's gains change when the study is re-tuned).
+    "study_condition": ["condition=circle_step_leg2", "arm=matched_paper", "sim.duration=0.1"],
 }
 
 
