@@ -46,13 +46,18 @@ from numba import njit  # noqa: E402
 numba.config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
 
 
+#: The compile options of every compiled function (``error_model="numpy"``: see above); an
+#: ``overload`` that stands for one takes the same.
+JIT_OPTIONS = {"error_model": "numpy"}
+
+
 def jit(function=None, *, inline: bool = False, parallel: bool = False):
     """Compile ``function`` in nopython mode with the project's settings.
 
     ``inline=True`` inlines it into its callers at numba's level (``inline="always"``);
     ``parallel=True`` runs its ``numba.prange`` loops on numba's threads.
     """
-    options = {"cache": True, "error_model": "numpy"}
+    options = {"cache": True, **JIT_OPTIONS}
     if inline:
         options["inline"] = "always"
     if parallel:

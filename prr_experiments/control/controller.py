@@ -28,7 +28,7 @@ from prr_experiments.control.records import (
     ReferenceSample,
     new_signals,
 )
-from prr_experiments.control.step import controller_step
+from prr_experiments.control.step import step_once
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.dynamics import new_state_terms
 from prr_experiments.robot.geometry import N_PARAMETERS
@@ -143,7 +143,7 @@ class Controller:
             np.ascontiguousarray(reference[6:9]),
         )
         signals = new_signals()
-        status = controller_step(
+        status = step_once(
             self.params,
             state,
             sample,

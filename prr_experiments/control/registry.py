@@ -1,9 +1,10 @@
 """The control laws' registry: a law's record type and its compiled feedback.
 
-:func:`law_feedback` is what the compiled step calls; numba replaces it, when it compiles a
-step for a controller, by the feedback of the law whose record that controller's
+When numba compiles the step (:func:`prr_experiments.control.step.controller_step`) for a
+controller, :func:`feedback_of` picks the feedback of the law whose record that controller's
 ``params.law`` is (dispatch on the record's type, at compile time: a run compiles only the law
-it runs, and adding a law changes neither the step nor the loop). Every feedback has the
+it runs, the law is inlined into the step, and adding a law changes neither the step nor the
+loop). Every feedback has the
 signature ``feedback(params, state, reference, motion, signals) -> force`` (slider forces
 before saturation, N, (3,)) and writes the sample's ``eps``, ``e*`` and ``r`` into ``signals``.
 
@@ -15,7 +16,6 @@ law is registered before any step is compiled for it.
 from __future__ import annotations
 
 from numba.core.errors import TypingError
-from numba.extending import overload
 
 #: Law record type -> its compiled feedback.
 LAWS: dict[type, object] = {}
@@ -31,20 +31,18 @@ def register_law(record_type: type):
     return register
 
 
-def law_feedback(params, state, reference, motion, signals):
-    """The slider forces of the law of ``params.law`` (compiled code only)."""
-    raise NotImplementedError("law_feedback is resolved by numba inside compiled code")
+def feedback_of(params_type):
+    """The compiled feedback of the law whose record is the ``law`` field of the numba type
+    ``params_type`` (a ``ControllerParams``), for typing the step.
 
-
-@overload(law_feedback)
-def _law_feedback(params, state, reference, motion, signals):
-    law_record = params.types[params.fields.index("law")]
+    Raises
+    ------
+    numba.core.errors.TypingError
+        If no law is registered for that record.
+    """
+    law_record = params_type.types[params_type.fields.index("law")]
     law_type = getattr(law_record, "instance_class", None)
     feedback = LAWS.get(law_type)
     if feedback is None:
         raise TypingError(f"no control law is registered for the record {law_type!r}")
-
-    def dispatch(params, state, reference, motion, signals):
-        return feedback(params, state, reference, motion, signals)
-
-    return dispatch
+    return feedback
