@@ -1,5 +1,5 @@
 # prr-run: the paper's experiment by default (A-S on the paper's move, Table 1 parameters).
-# Every value in SI units (m, rad, kg, s, N, N*m). Schema: prr_experiments/config/schema.py.
+# Every value in SI units (m, rad, kg, s, N, N*m). Schemas: prr_experiments/config/groups/.
 defaults:
   - config_schema
   - robot: prr_default

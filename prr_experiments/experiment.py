@@ -7,12 +7,14 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 from omegaconf import DictConfig, OmegaConf
 
 from prr_experiments.config.build import (
     ConfigError,
+    ControllerInputs,
     build_controller,
     build_effects,
     build_mismatch,
@@ -84,11 +86,12 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     effects = build_effects(cfg)
     duration = settings.run_duration(trajectory)
     true_theta = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
-    scaling = None
-    adapts = cfg.estimator.mode != "none" and cfg.estimator.initial_gain is None
-    if "K_p" not in cfg.controller and adapts:
-        scaling_times = sample_times(duration, min(SCALING_RATE, settings.control_rate))
-        scaling = reference_samples(trajectory, scaling_times)
+    # The reference to scale an estimator's P(0) by, made once if a controller asks.
+    scaling = functools.cache(
+        lambda: reference_samples(
+            trajectory, sample_times(duration, min(SCALING_RATE, settings.control_rate))
+        )
+    )
     error = build_mismatch(cfg.mismatch)
     # A random model error is drawn per replicate: each replicate has its own controller.
     controllers = []
@@ -100,17 +103,16 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
                 f"mismatch {cfg.mismatch.name!r} is not allowed: the controller's model is not "
                 f"a robot ({problem})"
             ) from problem
-        controllers.append(
-            build_controller(
-                cfg,
-                model,
-                settings.control_rate,
-                scaling,
-                true_theta,
-                settings.torque_limit,
-                theta_nominal,
-            )
+        inputs = ControllerInputs(
+            model,
+            settings.control_rate,
+            cfg.estimator,
+            scaling,
+            true_theta,
+            settings.torque_limit,
+            theta_nominal,
         )
+        controllers.append(build_controller(cfg.controller, inputs))
     controller = controllers[0]
     try:
         setup = prepare_run(robot, controllers, trajectory, settings, payload, effects)

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from prr_experiments._jit import jit
+from prr_experiments.allowed import Depends, Names, Number, Numbers, OneOf, check_fields, limited
 from prr_experiments.control.records import (
     AccelerationEstimate,
     ControlLaw,
@@ -82,6 +83,23 @@ def _diagonal(name: str, value, positive: bool = True) -> np.ndarray:
     return array
 
 
+def parameter_count(estimated: Sequence[str]) -> int:
+    """Entries of a controller's ``theta`` when ``estimated`` are adapted: 12 if any friction
+    entry is among them, else 6."""
+    friction = any(str(name) in FRICTION_PARAMETER_NAMES for name in estimated)
+    return len(ESTIMABLE_PARAMETER_NAMES) if friction else N_PARAMETERS
+
+
+def _initial_gain(values) -> Numbers:
+    """An explicit diagonal of ``P(0)``: one positive entry per entry of ``theta``."""
+    count = parameter_count(values["estimated"])
+    return Numbers(
+        (count,),
+        each=Number(0.0, low_open=True),
+        each_text=f"{count} finite values > 0 (P(0) must be positive definite)",
+    )
+
+
 @dataclass(frozen=True)
 class EstimatorSettings:
     """Bounded-gain-forgetting composite estimator (SPEC 5.3). The paper gives none of these.
@@ -120,26 +138,21 @@ class EstimatorSettings:
     controller starts not knowing the friction beyond Table 1's ``f_v``).
     """
 
-    mode: str = "composite"
-    estimated: Sequence[str] = ("platform_mass", "platform_inertia", "slider_effective_mass")
-    filter_rate: float = 100.0
-    forgetting: float = 0.5
-    adaptation_rate: float = 20.0
-    gain_bound_ratio: float = 10.0
-    initial_gain: Sequence[float] | None = None
-    coulomb_velocity: float = 0.001
+    mode: str = limited("composite", OneOf(tuple(ESTIMATOR_MODES)))
+    estimated: Sequence[str] = limited(
+        ("platform_mass", "platform_inertia", "slider_effective_mass"),
+        Names(ESTIMABLE_PARAMETER_NAMES),
+    )
+    filter_rate: float = limited(100.0, Number(0.0, 1e6, low_open=True, unit="1/s"))
+    forgetting: float = limited(0.5, Number(0.0, 1e4, unit="1/s"))
+    adaptation_rate: float = limited(20.0, Number(0.0, 1e6, low_open=True, unit="1/s"))
+    # > 1: the SPEC requires ||P(0)|| < k_0.
+    gain_bound_ratio: float = limited(10.0, Number(1.0, 1e12, low_open=True))
+    initial_gain: Sequence[float] | None = limited(None, Depends(_initial_gain))
+    coulomb_velocity: float = limited(0.001, Number(0.0, 10.0, low_open=True, unit="m/s"))
 
     def __post_init__(self) -> None:
-        if self.mode not in ESTIMATOR_MODES:
-            raise ValueError(
-                f"estimator.mode = {self.mode!r} is not allowed; allowed: {sorted(ESTIMATOR_MODES)}"
-            )
-        unknown = [name for name in self.estimated if name not in ESTIMABLE_PARAMETER_NAMES]
-        if unknown:
-            raise ValueError(
-                f"estimator.estimated = {list(self.estimated)} is not allowed: unknown "
-                f"{unknown}; allowed: {list(ESTIMABLE_PARAMETER_NAMES)}"
-            )
+        check_fields(self, "estimator")
         per_leg = [name for name in self.estimated if name.startswith("viscous_")]
         if per_leg and "viscous_friction" in self.estimated:
             raise ValueError(
@@ -147,29 +160,6 @@ class EstimatorSettings:
                 f"with {per_leg} (its regressor column is the sum of theirs, so the estimator "
                 "cannot tell them apart); estimate one or the other"
             )
-        if not (math.isfinite(self.coulomb_velocity) and self.coulomb_velocity > 0):
-            raise ValueError(
-                f"estimator.coulomb_velocity = {self.coulomb_velocity!r} is not allowed: > 0 (m/s)"
-            )
-        for name in ("filter_rate", "adaptation_rate"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"estimator.{name} = {value!r} is not allowed: it must be > 0")
-        if not (math.isfinite(self.forgetting) and self.forgetting >= 0):
-            raise ValueError(f"estimator.forgetting = {self.forgetting!r} is not allowed: >= 0")
-        if not (math.isfinite(self.gain_bound_ratio) and self.gain_bound_ratio > 1):
-            raise ValueError(
-                f"estimator.gain_bound_ratio = {self.gain_bound_ratio!r} is not allowed: it must "
-                "be > 1 so that ||P(0)|| < k_0"
-            )
-        if self.initial_gain is not None:
-            gain = np.asarray(self.initial_gain, dtype=float)
-            count = self.parameter_count
-            if gain.shape != (count,) or not np.all(np.isfinite(gain)) or np.any(gain <= 0):
-                raise ValueError(
-                    f"estimator.initial_gain = {list(self.initial_gain)} is not allowed: {count} "
-                    "finite values > 0 (P(0) must be positive definite)"
-                )
 
     @property
     def is_oracle(self) -> bool:
@@ -178,8 +168,7 @@ class EstimatorSettings:
     @property
     def parameter_count(self) -> int:
         """Entries of the controller's ``theta``: 12 if any friction entry is estimated, else 6."""
-        friction = any(name in FRICTION_PARAMETER_NAMES for name in self.estimated)
-        return len(ESTIMABLE_PARAMETER_NAMES) if friction else N_PARAMETERS
+        return parameter_count(self.estimated)
 
     def mask(self) -> np.ndarray:
         names = ESTIMABLE_PARAMETER_NAMES[: self.parameter_count]

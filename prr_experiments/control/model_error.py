@@ -13,18 +13,17 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from prr_experiments.allowed import SEED, Number, Numbers, OneOf, check_fields, limited
 from prr_experiments.robot import PARAMETER_NAMES, PRRRobot, RobotGeometry
 
 MISMATCH_KINDS = ("none", "parameters", "calibration")
 
 
-def _finite(name: str, values, shape) -> np.ndarray:
-    array = np.asarray(values, dtype=float)
-    if array.shape != shape or not np.all(np.isfinite(array)):
-        raise ValueError(
-            f"{name} = {array.tolist()} is not allowed: finite values of shape {shape}"
-        )
-    return array
+#: A factor on a nominal parameter (a random one is drawn as the factor times
+#: ``1 + U(-spread, spread)``, so the config, which caps what is typed, reads this).
+FACTOR = Number(0.0, low_open=True)
+#: The calibration error of ``L`` (m); the config caps what is typed, a drawn one may exceed it.
+LENGTH_ERROR = Number(unit="m")
 
 
 @dataclass(frozen=True)
@@ -54,38 +53,26 @@ class ModelError:
         Seed of the random draws (replicate r uses ``seed + r``).
     """
 
-    kind: str = "none"
-    factors: tuple[float, ...] = (1.0,) * 6
-    guide_angle_offsets: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    link_length_error: float = 0.0
-    platform_joint_errors: tuple[tuple[float, float], ...] = ((0.0, 0.0),) * 3
+    kind: str = limited("none", OneOf(MISMATCH_KINDS))
+    factors: tuple[float, ...] = limited(
+        (1.0,) * 6, Numbers((6,), each=FACTOR, each_text="each > 0")
+    )
+    guide_angle_offsets: tuple[float, float, float] = limited(
+        (0.0, 0.0, 0.0), Numbers((3,), "angles (rad)")
+    )
+    link_length_error: float = limited(0.0, LENGTH_ERROR)
+    platform_joint_errors: tuple[tuple[float, float], ...] = limited(
+        ((0.0, 0.0),) * 3, Numbers((3, 2), "numbers (m)")
+    )
     random: bool = False
-    spread: float = 0.1
-    angle_spread: float = math.radians(0.5)
-    length_spread: float = 0.0005
-    joint_spread: float = 0.0005
-    seed: int = 0
+    spread: float = limited(0.1, Number(0.0, 1.0, high_open=True))
+    angle_spread: float = limited(math.radians(0.5), Number(0.0, 1.0, unit="rad"))
+    length_spread: float = limited(0.0005, Number(0.0, 0.1, unit="m"))
+    joint_spread: float = limited(0.0005, Number(0.0, 0.1, unit="m"))
+    seed: int = limited(0, SEED)
 
     def __post_init__(self) -> None:
-        if self.kind not in MISMATCH_KINDS:
-            raise ValueError(
-                f"mismatch.kind = {self.kind!r} is not allowed; allowed: {list(MISMATCH_KINDS)}"
-            )
-        factors = _finite("mismatch.factors", self.factors, (6,))
-        if np.any(factors <= 0):
-            raise ValueError(f"mismatch.factors = {factors.tolist()} is not allowed: each > 0")
-        _finite("mismatch.guide_angle_offsets", self.guide_angle_offsets, (3,))
-        _finite("mismatch.platform_joint_errors", self.platform_joint_errors, (3, 2))
-        if not math.isfinite(self.link_length_error):
-            raise ValueError(
-                f"mismatch.link_length_error = {self.link_length_error!r} is not allowed: finite"
-            )
-        if not 0.0 <= self.spread < 1.0:
-            raise ValueError(f"mismatch.spread = {self.spread!r} is not allowed: in [0, 1)")
-        for name in ("angle_spread", "length_spread", "joint_spread"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"mismatch.{name} = {value!r} is not allowed: a number >= 0")
+        check_fields(self, "mismatch")
 
     def drawn(self, replicate: int) -> ModelError:
         """The errors of ``replicate`` (itself unless ``random``)."""
@@ -148,4 +135,11 @@ def controller_model(
     return robot, robot.theta
 
 
-__all__ = ["MISMATCH_KINDS", "PARAMETER_NAMES", "ModelError", "controller_model"]
+__all__ = [
+    "FACTOR",
+    "LENGTH_ERROR",
+    "MISMATCH_KINDS",
+    "PARAMETER_NAMES",
+    "ModelError",
+    "controller_model",
+]

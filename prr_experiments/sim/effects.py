@@ -14,6 +14,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from prr_experiments.allowed import (
+    SEED,
+    Integer,
+    Number,
+    Numbers,
+    OneOf,
+    check_fields,
+    limited,
+)
 from prr_experiments.sim.records import ActuatorModel, Disturbance, FrictionLaw, FrictionModel
 
 FRICTION_LAWS = ("none", "coulomb", "stribeck", "lugre")
@@ -27,32 +36,36 @@ DISTURBANCE_KINDS = ("none", "step", "impulse", "periodic", "white_noise")
 DISTURBANCE_TARGETS = ("sliders", "platform")
 
 
-def _legs(name: str, value, low: float = 0.0, strict: bool = False) -> tuple[float, ...]:
-    """Three finite values ``>= low`` (``> low`` if strict), one per leg."""
+def _three(value):
+    """``value`` as three floats when it is one number or three (one per leg); otherwise as
+    given, for its spec to refuse with its words."""
     if (
         isinstance(value, tuple | list)
         and len(value) == 3
         and all(isinstance(v, int | float) for v in value)
     ):
         # The common case, without numpy (this runs for every per-leg field of every run).
-        values = tuple(float(v) for v in value)
-    else:
-        values = tuple(float(v) for v in np.broadcast_to(np.asarray(value, dtype=float), (3,)))
-    bad = [v for v in values if not math.isfinite(v) or (v <= low if strict else v < low)]
-    if bad:
-        relation = ">" if strict else ">="
-        raise ValueError(
-            f"{name} = {list(values)} is not allowed: three finite values {relation} {low:g}"
-        )
-    return values
+        return tuple(float(v) for v in value)
+    try:
+        return tuple(float(v) for v in np.broadcast_to(np.asarray(value, dtype=float), (3,)))
+    except (TypeError, ValueError):
+        return value
 
 
-def _positive(name: str, value: float, unit: str = "") -> float:
-    if not (math.isfinite(value) and value > 0.0):
-        raise ValueError(
-            f"{name} = {value!r} is not allowed: a number > 0" + (f" ({unit})" if unit else "")
-        )
-    return float(value)
+def _per_leg(unit: str, positive: bool = False) -> Numbers:
+    """Three numbers, one per leg, each >= 0 (``positive``: > 0)."""
+    return Numbers(
+        (3,),
+        f"numbers (one per leg, {unit})",
+        each=Number(0.0, low_open=positive),
+        each_text=f"three finite numbers {'>' if positive else '>='} 0 ({unit})",
+    )
+
+
+def _normalized(settings, names) -> None:
+    """Each per-leg field of the frozen ``settings`` as three floats."""
+    for name in names:
+        object.__setattr__(settings, name, _three(getattr(settings, name)))
 
 
 @dataclass(frozen=True)
@@ -80,28 +93,25 @@ class FrictionSettings:
         LuGre's ``sigma_0`` (N/m) and ``sigma_1`` (N s/m).
     """
 
-    law: str = "none"
-    coulomb: tuple[float, float, float] = (8.0, 10.0, 12.0)
-    static: tuple[float, float, float] = (10.4, 13.0, 15.6)
-    stribeck_velocity: tuple[float, float, float] = (0.005, 0.005, 0.005)
-    coulomb_velocity: tuple[float, float, float] = (0.001, 0.001, 0.001)
-    viscous: tuple[float, float, float] | None = None
-    bristle_stiffness: tuple[float, float, float] = (1e5, 1e5, 1e5)
-    bristle_damping: tuple[float, float, float] = (316.0, 316.0, 316.0)
+    law: str = limited("none", OneOf(FRICTION_LAWS))
+    coulomb: tuple[float, float, float] = limited((8.0, 10.0, 12.0), _per_leg("N"))
+    static: tuple[float, float, float] = limited((10.4, 13.0, 15.6), _per_leg("N"))
+    stribeck_velocity: tuple[float, float, float] = limited(
+        (0.005, 0.005, 0.005), _per_leg("m/s", positive=True)
+    )
+    coulomb_velocity: tuple[float, float, float] = limited(
+        (0.001, 0.001, 0.001), _per_leg("m/s", positive=True)
+    )
+    viscous: tuple[float, float, float] | None = limited(None, _per_leg("N s/m"))
+    bristle_stiffness: tuple[float, float, float] = limited(
+        (1e5, 1e5, 1e5), _per_leg("N/m", positive=True)
+    )
+    bristle_damping: tuple[float, float, float] = limited((316.0, 316.0, 316.0), _per_leg("N s/m"))
 
     def __post_init__(self) -> None:
-        if self.law not in FRICTION_LAWS:
-            raise ValueError(
-                f"friction.law = {self.law!r} is not allowed; allowed: {list(FRICTION_LAWS)}"
-            )
-        coulomb = _legs("friction.coulomb", self.coulomb)
-        static = _legs("friction.static", self.static)
-        _legs("friction.stribeck_velocity", self.stribeck_velocity, strict=True)
-        _legs("friction.coulomb_velocity", self.coulomb_velocity, strict=True)
-        _legs("friction.bristle_stiffness", self.bristle_stiffness, strict=True)
-        _legs("friction.bristle_damping", self.bristle_damping)
-        if self.viscous is not None:
-            _legs("friction.viscous", self.viscous)
+        _normalized(self, _FRICTION_PER_LEG + (("viscous",) if self.viscous is not None else ()))
+        check_fields(self, "friction")
+        coulomb, static = self.coulomb, self.static
         if self.law in ("stribeck", "lugre") and any(
             s < c for s, c in zip(static, coulomb, strict=True)
         ):
@@ -114,15 +124,16 @@ class FrictionSettings:
                 f"friction.coulomb = {list(coulomb)} is not allowed: each > 0 for LuGre (it "
                 "divides by g(v) = F_c + (F_s - F_c) exp(-(v/v_s)^2), which tends to F_c)"
             )
-        for name in (
-            "coulomb",
-            "static",
-            "stribeck_velocity",
-            "coulomb_velocity",
-            "bristle_stiffness",
-            "bristle_damping",
-        ) + (("viscous",) if self.viscous is not None else ()):
-            object.__setattr__(self, name, _legs(f"friction.{name}", getattr(self, name)))
+
+
+_FRICTION_PER_LEG = (
+    "coulomb",
+    "static",
+    "stribeck_velocity",
+    "coulomb_velocity",
+    "bristle_stiffness",
+    "bristle_damping",
+)
 
 
 def friction_model(settings: FrictionSettings, robot_viscous: float) -> FrictionModel:
@@ -179,46 +190,22 @@ class DisturbanceSettings:
         Seed of the white noise.
     """
 
-    kind: str = "none"
-    target: str = "sliders"
-    legs: tuple[float, float, float] = (1.0, 1.0, 1.0)
-    magnitude: float = 0.0
-    start_time: float = 0.0
-    duration: float | None = None
-    frequency: float = 10.0
-    phase: float = 0.0
-    bandwidth: float = 100.0
-    seed: int = 0
+    kind: str = limited("none", OneOf(DISTURBANCE_KINDS))
+    target: str = limited("sliders", OneOf(DISTURBANCE_TARGETS))
+    legs: tuple[float, float, float] = limited(
+        (1.0, 1.0, 1.0), Numbers((3,), "scales (one per leg)")
+    )
+    magnitude: float = limited(0.0, Number(-1e6, 1e6, unit="N"))
+    start_time: float = limited(0.0, Number(0.0, 1e4, unit="s"))
+    duration: float | None = limited(None, Number(0.0, 1e4, low_open=True, unit="s"))
+    frequency: float = limited(10.0, Number(0.0, 1e5, low_open=True, unit="Hz"))
+    phase: float = limited(0.0, Number(-1e3, 1e3, unit="rad"))
+    bandwidth: float = limited(100.0, Number(0.0, 1e6, low_open=True, unit="Hz"))
+    seed: int = limited(0, SEED)
 
     def __post_init__(self) -> None:
-        if self.kind not in DISTURBANCE_KINDS:
-            raise ValueError(
-                f"disturbance.kind = {self.kind!r} is not allowed; allowed: "
-                f"{list(DISTURBANCE_KINDS)}"
-            )
-        if self.target not in DISTURBANCE_TARGETS:
-            raise ValueError(
-                f"disturbance.target = {self.target!r} is not allowed; allowed: "
-                f"{list(DISTURBANCE_TARGETS)}"
-            )
-        values = tuple(float(v) for v in np.broadcast_to(np.asarray(self.legs, float), (3,)))
-        if not all(math.isfinite(v) for v in values):
-            raise ValueError(
-                f"disturbance.legs = {list(values)} is not allowed: three finite values"
-            )
-        for name in ("magnitude", "start_time", "phase"):
-            if not math.isfinite(getattr(self, name)):
-                raise ValueError(
-                    f"disturbance.{name} = {getattr(self, name)!r} is not allowed: finite"
-                )
-        if self.start_time < 0:
-            raise ValueError(
-                f"disturbance.start_time = {self.start_time!r} is not allowed: >= 0 (s)"
-            )
-        if self.duration is not None:
-            _positive("disturbance.duration", self.duration, "s")
-        _positive("disturbance.frequency", self.frequency, "Hz")
-        _positive("disturbance.bandwidth", self.bandwidth, "Hz")
+        _normalized(self, ("legs",))
+        check_fields(self, "disturbance")
 
 
 def _waveform(settings: DisturbanceSettings, times: np.ndarray, period: float, seed_offset: int):
@@ -279,33 +266,23 @@ class ActuatorSettings:
         Seed of the torque noise.
     """
 
-    time_constant: float = 0.0
-    delay_samples: int = 0
-    torque_constant_error: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    torque_noise: float = 0.0
-    seed: int = 0
+    time_constant: float = limited(0.0, Number(0.0, 10.0, unit="s"))
+    delay_samples: int = limited(0, Integer(0, 1000))
+    torque_constant_error: tuple[float, float, float] = limited(
+        (0.0, 0.0, 0.0),
+        Numbers(
+            (3,),
+            "numbers > -1",
+            each=Number(-1.0, low_open=True),
+            each_text="three numbers > -1 (motor i gives (1 + g_i) times the command)",
+        ),
+    )
+    torque_noise: float = limited(0.0, Number(0.0, 1e3, unit="N*m"))
+    seed: int = limited(0, SEED)
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.time_constant) and self.time_constant >= 0):
-            raise ValueError(
-                f"actuator.time_constant = {self.time_constant!r} is not allowed: a number >= 0 (s)"
-            )
-        if int(self.delay_samples) != self.delay_samples or not 0 <= self.delay_samples <= 1000:
-            raise ValueError(
-                f"actuator.delay_samples = {self.delay_samples!r} is not allowed: an integer in "
-                "[0, 1000]"
-            )
-        errors = np.broadcast_to(np.asarray(self.torque_constant_error, float), (3,))
-        if not np.all(np.isfinite(errors)) or np.any(errors <= -1.0):
-            raise ValueError(
-                f"actuator.torque_constant_error = {errors.tolist()} is not allowed: three "
-                "finite values > -1 (the motor gives (1 + g) times the command)"
-            )
-        object.__setattr__(self, "torque_constant_error", tuple(errors.tolist()))
-        if not (math.isfinite(self.torque_noise) and self.torque_noise >= 0):
-            raise ValueError(
-                f"actuator.torque_noise = {self.torque_noise!r} is not allowed: a number >= 0 (N*m)"
-            )
+        _normalized(self, ("torque_constant_error",))
+        check_fields(self, "actuator")
 
     @property
     def ideal(self) -> bool:

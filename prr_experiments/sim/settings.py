@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+
+from prr_experiments.allowed import SEED, Integer, Number, Numbers, OneOf, check_fields, limited
 
 INTEGRATORS = ("rk4", "scipy")
 PLANTS = ("model", "mujoco")
@@ -12,15 +13,6 @@ VELOCITY_SOURCES = ("exact", "difference", "filtered_difference")
 MAX_THREADS = 256
 #: Default largest RK4 step of the smooth plant (s); see :mod:`prr_experiments.sim.stepping`.
 MAX_STEP = 1e-4
-
-
-def _check(name: str, value: float, low: float, high: float, inclusive_low: bool = False) -> None:
-    ok = math.isfinite(value) and (value >= low if inclusive_low else value > low) and value <= high
-    if not ok:
-        bracket = "[" if inclusive_low else "("
-        raise ValueError(
-            f"{name} = {value!r} is not allowed: allowed range {bracket}{low:g}, {high:g}]"
-        )
 
 
 @dataclass(frozen=True)
@@ -46,27 +38,15 @@ class SensorSettings:
         Corner of the velocity low-pass (rad/s), ``filtered_difference`` only.
     """
 
-    position_noise: float = 0.0
-    velocity_noise: float = 0.0
-    encoder_counts: int = 0
-    velocity: str = "exact"
-    seed: int = 0
-    velocity_filter_rate: float = 2000.0
+    position_noise: float = limited(0.0, Number(0.0, 1e-2, unit="m"))
+    velocity_noise: float = limited(0.0, Number(0.0, 10.0, unit="m/s"))
+    encoder_counts: int = limited(0, Integer(0, 10**9, "per revolution"))
+    velocity: str = limited("exact", OneOf(VELOCITY_SOURCES))
+    seed: int = limited(0, SEED)
+    velocity_filter_rate: float = limited(2000.0, Number(0.0, 1e7, low_open=True, unit="rad/s"))
 
     def __post_init__(self) -> None:
-        _check("sim.sensor.position_noise", self.position_noise, 0.0, 1e-2, inclusive_low=True)
-        _check("sim.sensor.velocity_noise", self.velocity_noise, 0.0, 10.0, inclusive_low=True)
-        if int(self.encoder_counts) != self.encoder_counts or self.encoder_counts < 0:
-            raise ValueError(
-                f"sim.sensor.encoder_counts = {self.encoder_counts!r} is not allowed: "
-                "an integer >= 0"
-            )
-        if self.velocity not in VELOCITY_SOURCES:
-            raise ValueError(
-                f"sim.sensor.velocity = {self.velocity!r} is not allowed; "
-                f"allowed: {list(VELOCITY_SOURCES)}"
-            )
-        _check("sim.sensor.velocity_filter_rate", self.velocity_filter_rate, 0.0, 1e7)
+        check_fields(self, "sim.sensor")
 
 
 @dataclass(frozen=True)
@@ -77,15 +57,12 @@ class PayloadSettings:
     ``step_time`` None: present from the start; otherwise added at that time (s).
     """
 
-    mass: float = 0.0
-    inertia: float = 0.0
-    step_time: float | None = None
+    mass: float = limited(0.0, Number(0.0, 100.0, unit="kg"))
+    inertia: float = limited(0.0, Number(0.0, 10.0, unit="kg m^2"))
+    step_time: float | None = limited(None, Number(0.0, 1e4, unit="s"))
 
     def __post_init__(self) -> None:
-        _check("payload.mass", self.mass, 0.0, 100.0, inclusive_low=True)
-        _check("payload.inertia", self.inertia, 0.0, 10.0, inclusive_low=True)
-        if self.step_time is not None:
-            _check("payload.step_time", self.step_time, 0.0, 1e4, inclusive_low=True)
+        check_fields(self, "payload")
 
 
 @dataclass(frozen=True)
@@ -125,59 +102,32 @@ class SimSettings:
         already runs one job per core (joblib, SLURM arrays): threads would compete with it.
     """
 
-    control_rate: float = 10_000.0
-    max_step: float = MAX_STEP
-    substeps: int | None = None
-    integrator: str = "rk4"
-    settle_time: float = 0.010
-    duration: float | None = None
-    torque_limit: float | None = None
-    rtol: float = 1e-10
-    atol: float = 1e-12
-    divergence_speed: float = 100.0
-    plant: str = "model"
-    initial_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    control_rate: float = limited(10_000.0, Number(10.0, 1e6, low_open=True, unit="Hz"))
+    max_step: float = limited(MAX_STEP, Number(1e-8, 1e-2, low_open=True, unit="s"))
+    substeps: int | None = limited(None, Integer(1, 1000))
+    integrator: str = limited("rk4", OneOf(INTEGRATORS))
+    settle_time: float = limited(0.010, Number(0.0, 1e4, unit="s"))
+    duration: float | None = limited(None, Number(0.0, 1e4, low_open=True, unit="s"))
+    torque_limit: float | None = limited(None, Number(0.0, 1e4, low_open=True, unit="N*m"))
+    rtol: float = limited(1e-10, Number(1e-14, 1e-2))
+    atol: float = limited(1e-12, Number(1e-16, 1e-2))
+    divergence_speed: float = limited(100.0, Number(0.0, 1e6, low_open=True, unit="m/s"))
+    plant: str = limited("model", OneOf(PLANTS))
+    initial_offset: tuple[float, float, float] = limited(
+        (0.0, 0.0, 0.0),
+        Numbers(
+            (3,),
+            "numbers (m, m, rad)",
+            each=Number(-0.05, 0.05),
+            each_text="three finite values within +-0.05 (m, m, rad)",
+        ),
+    )
     sensor: SensorSettings = SensorSettings()
-    replicates: int = 1
-    threads: int = 1
+    replicates: int = limited(1, Integer(1, 10_000))
+    threads: int = limited(1, Integer(1, MAX_THREADS))
 
     def __post_init__(self) -> None:
-        if int(self.threads) != self.threads or not 1 <= self.threads <= MAX_THREADS:
-            raise ValueError(
-                f"sim.threads = {self.threads!r} is not allowed: an integer in [1, {MAX_THREADS}]"
-            )
-        if int(self.replicates) != self.replicates or not 1 <= self.replicates <= 10_000:
-            raise ValueError(
-                f"sim.replicates = {self.replicates!r} is not allowed: an integer in [1, 10000]"
-            )
-        _check("sim.control_rate", self.control_rate, 10.0, 1e6)
-        if self.substeps is not None and (
-            int(self.substeps) != self.substeps or not 1 <= self.substeps <= 1000
-        ):
-            raise ValueError(
-                f"sim.substeps = {self.substeps!r} is not allowed: an integer in [1, 1000] or "
-                "null (derived from sim.max_step)"
-            )
-        _check("sim.max_step", self.max_step, 1e-8, 1e-2)
-        if self.integrator not in INTEGRATORS:
-            raise ValueError(
-                f"sim.integrator = {self.integrator!r} is not allowed; allowed: {list(INTEGRATORS)}"
-            )
-        _check("sim.settle_time", self.settle_time, 0.0, 1e4, inclusive_low=True)
-        if self.duration is not None:
-            _check("sim.duration", self.duration, 0.0, 1e4)
-        if self.torque_limit is not None:
-            _check("sim.torque_limit", self.torque_limit, 0.0, 1e4)
-        _check("sim.divergence_speed", self.divergence_speed, 0.0, 1e6)
-        if len(self.initial_offset) != 3 or not all(
-            math.isfinite(v) and abs(v) <= 0.05 for v in self.initial_offset
-        ):
-            raise ValueError(
-                f"sim.initial_offset = {list(self.initial_offset)} is not allowed: three finite "
-                "values within +-0.05 (m, m, rad)"
-            )
-        if self.plant not in PLANTS:
-            raise ValueError(f"sim.plant = {self.plant!r} is not allowed; allowed: {list(PLANTS)}")
+        check_fields(self, "sim")
 
     @property
     def control_period(self) -> float:

@@ -120,6 +120,59 @@ CASES = [
         ],
     ),
     (["+payload.color=red"], 2, ["payload.color is not a key of payload 'none'"]),
+    # Issue 22: every group refuses in the same words, the range read where it is declared.
+    (
+        ["friction=coulomb", "friction.coulomb=[-1,0,0]"],
+        2,
+        ["friction.coulomb = [-1.0, 0.0, 0.0] is not allowed: three finite numbers >= 0 (N)"],
+    ),
+    (
+        ["friction=lugre", "friction.sigma_0=[1,1]"],
+        2,
+        ["friction.sigma_0 = [1.0, 1.0] is not allowed: a list of 3 finite numbers (one per leg"],
+    ),
+    (
+        ["disturbance=periodic", "disturbance.frequency=0"],
+        2,
+        ["disturbance.frequency = 0.0 is not allowed: a number in (0, 100000] (Hz)"],
+    ),
+    (
+        ["disturbance=step", "disturbance.target=floor"],
+        2,
+        ["disturbance.target = 'floor' is not allowed; allowed: ['sliders', 'platform']"],
+    ),
+    (
+        ["actuator=lag", "actuator.time_constant=0"],
+        2,
+        ["actuator.time_constant = 0.0 is not allowed: a number in (0, 10] (s)"],
+    ),
+    (["actuator.delay_samples=-1"], 2, ["actuator.delay_samples = -1", "[0, 1000]"]),
+    (
+        ["mismatch=parameters", "mismatch.platform_mass=0"],
+        2,
+        ["mismatch.platform_mass = 0.0 is not allowed: a number in (0, 100]"],
+    ),
+    (
+        ["mismatch=parameters", "mismatch.spread=0.2"],
+        2,
+        ["mismatch.spread = 0.2 is not allowed here", "applies only with mismatch.random = true"],
+    ),
+    (
+        ["estimator=none", "estimator.adaptation_rate=5"],
+        2,
+        ["estimator.adaptation_rate = 5.0", "applies only with estimator.mode other than 'none'"],
+    ),
+    (
+        ["sim.sensor.velocity_filter_rate=500"],
+        2,
+        ["sim.sensor.velocity_filter_rate = 500.0", "sim.sensor.velocity = 'filtered_difference'"],
+    ),
+    (
+        ["trajectory=circle", "trajectory.radius=0"],
+        2,
+        ["trajectory.radius = 0.0 is not allowed: a number in (0, 1] (m)"],
+    ),
+    (["payload.step_time=-1"], 2, ["payload.step_time = -1.0", "[0, 10000] (s)"]),
 ]
 
 
@@ -138,6 +191,30 @@ def test_bad_input_is_a_clear_error(cli, overrides, code, fragments):
     assert not list(outputs.rglob("metrics.json")) and not list(outputs.rglob("*.parquet"))
     assert not list(outputs.rglob("*.png"))
     assert not any(path.is_dir() and path.name.startswith("20") for path in outputs.rglob("*"))
+
+
+SCHEMALESS = {
+    "trajectory": ("TrajectoryConfig", "a trajectory"),
+    "controller": ("ControllerConfig", "a controller"),
+    "friction": ("FrictionConfig", "a friction law"),
+    "disturbance": ("DisturbanceConfig", "a disturbance"),
+    "mismatch": ("MismatchConfig", "a model error"),
+}
+
+
+@pytest.mark.parametrize("group", sorted(SCHEMALESS))
+def test_an_option_that_names_no_schema_is_refused(cli, group):
+    """A user's option whose YAML names no schema is its group's base: no option."""
+    (cli.cwd / "my_conf" / group).mkdir(parents=True)
+    (cli.cwd / "my_conf" / group / "bare.yaml").write_text("name: bare\n")
+    process = cli("--config-dir", "my_conf", f"{group}=bare")
+    assert process.returncode == 2, process.stderr
+    schema, noun = SCHEMALESS[group]
+    assert f"{group} 'bare' has the schema {schema}, which is not {noun}; allowed: [" in (
+        process.stderr
+    )
+    assert "Traceback" not in process.stderr and "Error executing job" not in process.stderr
+    assert not list((cli.cwd / "outputs").rglob("metrics.json"))
 
 
 def test_integers_in_float_lists_are_accepted(cli):

@@ -24,7 +24,7 @@ from prr_experiments.cli.overrides import (
     explain,
     option_schemas,
 )
-from prr_experiments.config.build import ConfigError
+from prr_experiments.config import ConfigError
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.sim.records import RunStatus
 
@@ -35,8 +35,8 @@ RUN_STATUSES = {status.name.lower() for status in RunStatus}
 OPTIONS = {
     "robot": ["prr_default"],
     "payload": ["none"],
-    "trajectory": ["paper", "point_to_point", "circle", "multisine"],
-    "controller": ["as", "adaptive", "pd"],
+    "trajectory": ["paper", "paper_eq25_literal", "point_to_point", "circle", "multisine"],
+    "controller": ["as", "adaptive", "adaptive_matched", "pd"],
     "estimator": ["composite"],
     "sim": ["default"],
     "friction": ["coulomb", "stribeck", "lugre"],

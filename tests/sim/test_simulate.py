@@ -244,7 +244,7 @@ def test_controller_rate_must_match(robot):
     [
         (
             {"control_rate": 0.0},
-            r"sim.control_rate = 0.0 is not allowed: allowed range \(10, 1e\+06\]",
+            r"sim.control_rate = 0.0 is not allowed: a number in \(10, 1e\+06\] \(Hz\)",
         ),
         ({"substeps": 0}, "sim.substeps = 0 is not allowed"),
         ({"integrator": "euler"}, "sim.integrator = 'euler' is not allowed"),
