@@ -25,7 +25,8 @@ from prr_experiments.control import (
     as_controller,
     pd_controller,
 )
-from prr_experiments.control.controllers import ACCEL_ESTIMATES, VARIANTS
+from prr_experiments.control.laws.as_controllers import VARIANTS
+from prr_experiments.control.laws.as_printed import ACCEL_ESTIMATES
 from prr_experiments.robot import PRRRobot
 
 
