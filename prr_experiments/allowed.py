@@ -237,18 +237,25 @@ def resolved(spec: Spec, values: Mapping[str, Any]):
 
 
 @functools.cache
-def _specs(settings_type: type, prefix: str) -> tuple[tuple[str, str, Spec, bool], ...]:
-    """(field, key, spec, whether None passes) of each field of ``settings_type`` with a spec."""
-    return tuple(
-        (item.name, f"{prefix}.{item.name}", item.metadata[ALLOWED], item.default is None)
-        for item in dataclasses.fields(settings_type)
-        if ALLOWED in item.metadata
-    )
+def _specs(settings_type: type, prefix: str) -> tuple[tuple[str, str, Spec, Any], ...]:
+    """(field, key, spec, default) of each field of ``settings_type`` with a spec, each
+    default checked here once (a default its own spec refuses is a bug of the class)."""
+    specs = []
+    for item in dataclasses.fields(settings_type):
+        if ALLOWED not in item.metadata:
+            continue
+        key, spec, default = f"{prefix}.{item.name}", item.metadata[ALLOWED], item.default
+        if not isinstance(spec, Depends) and default not in (None, dataclasses.MISSING):
+            spec.check(key, default)
+        specs.append((item.name, key, spec, default))
+    return tuple(specs)
 
 
 def check_fields(settings, prefix: str) -> None:
-    """Check every field of the dataclass instance ``settings`` that has a spec (None passes
-    where the field's default is None); ``prefix`` makes the key (``sim`` -> ``sim.threads``).
+    """Check every field of the dataclass instance ``settings`` that has a spec; ``prefix``
+    makes the key (``sim`` -> ``sim.threads``). A field that holds its default object passes
+    (checked once, :func:`_specs`; None only where the default is None), unless its spec
+    depends on the other fields.
 
     Raises
     ------
@@ -256,10 +263,12 @@ def check_fields(settings, prefix: str) -> None:
         The first field, in declaration order, whose value its spec refuses.
     """
     values = vars(settings)
-    for name, key, spec, nullable in _specs(type(settings), prefix):
+    for name, key, spec, default in _specs(type(settings), prefix):
         value = values[name]
-        if value is None and nullable:
-            continue
         if type(spec) is Depends:
+            if value is None and default is None:
+                continue
             spec = spec.spec_of(values)
+        elif value is default:
+            continue
         spec.check(key, value)

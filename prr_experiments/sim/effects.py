@@ -39,12 +39,14 @@ DISTURBANCE_TARGETS = ("sliders", "platform")
 def _three(value):
     """``value`` as three floats when it is one number or three (one per leg); otherwise as
     given, for its spec to refuse with its words."""
+    if type(value) is tuple and len(value) == 3 and all(type(v) is float for v in value):
+        return value  # the common case as it is (a default stays its default object)
     if (
         isinstance(value, tuple | list)
         and len(value) == 3
         and all(isinstance(v, int | float) for v in value)
     ):
-        # The common case, without numpy (this runs for every per-leg field of every run).
+        # Without numpy: this runs for every per-leg field of every run.
         return tuple(float(v) for v in value)
     try:
         return tuple(float(v) for v in np.broadcast_to(np.asarray(value, dtype=float), (3,)))
