@@ -1,15 +1,16 @@
 """The sentences of a sweep report: the main finding, the synchronization benefit, the
 controllers compared, the tuned gains (with their edge-of-range flags).
 
-Every number in a sentence is computed here from the frames of :mod:`.analysis` or from the
-``prr-tune`` results (``tuned.json``); nothing is typed in.
+Every number in a sentence is computed here from the frames of :mod:`.pairing` and
+:mod:`.analysis` or from the ``prr-tune`` results (``tuned.json``), and worded by
+:mod:`.wording`; nothing is typed in.
 """
 
 from __future__ import annotations
 
 import pandas as pd
 
-from prr_experiments.reports.analysis import (
+from prr_experiments.reports.columns import (
     CONTROLLER_COLUMN,
     HEADLINE,
     MAX_RATIOS,
@@ -18,25 +19,23 @@ from prr_experiments.reports.analysis import (
 )
 from prr_experiments.reports.render import Section
 from prr_experiments.reports.units import config_unit, metric_unit, with_unit
-from prr_experiments.search_spaces import EDGE_FACTOR, SEARCH_SPACES, edge_of_range
+from prr_experiments.reports.wording import percent_change, with_interval
+from prr_experiments.tuning.record import TunedResult
+from prr_experiments.tuning.search_spaces import EDGE_FACTOR, SEARCH_SPACES, edge_of_range
 
 #: A change of the ratio smaller than this is "no difference".
 NEGLIGIBLE = 0.01
 
 
-def percent(ratio: float) -> str:
-    """A ratio as a change in words: 0.93 -> "7.0 % smaller", 1.02 -> "2.0 % larger"."""
-    change = (1.0 - ratio) * 100
-    return f"{abs(change):.1f} % {'smaller' if change >= 0 else 'larger'}"
-
-
-def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) -> list[str]:
+def main_finding(
+    pairs: pd.DataFrame, breakdown: list[str], tuned: dict[str, TunedResult] | None
+) -> list[str]:
     """The report's answer in a few paragraphs.
 
     Parameters
     ----------
     pairs : pandas.DataFrame
-        :func:`.analysis.pair_controllers`.
+        :func:`.pairing.pair_controllers`.
     breakdown : list of str
         The ``cfg.*`` columns the benefit is broken down by.
     tuned : dict or None
@@ -53,7 +52,7 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
         text = (
             "With fixed gains, adding the synchronization error (A-S against plain adaptive) "
             "changes the maximum pose error by a median of "
-            + ", ".join(f"{(ratio - 1) * 100:+.1f} % in {axis}" for axis, ratio in medians.items())
+            + ", ".join(f"{percent_change(ratio)} in {axis}" for axis, ratio in medians.items())
             + f" over {len(pairs)} paired runs."
         )
         effects = []
@@ -65,8 +64,8 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
             if by_value.max() - by_value.min() >= NEGLIGIBLE:
                 unit = config_unit(label)
                 effects.append(
-                    f"{label} (x: {(by_value.min() - 1) * 100:+.1f} % at "
-                    f"{with_unit(by_value.idxmin(), unit)}, {(by_value.max() - 1) * 100:+.1f} % "
+                    f"{label} (x: {percent_change(by_value.min())} at "
+                    f"{with_unit(by_value.idxmin(), unit)}, {percent_change(by_value.max())} "
                     f"at {with_unit(by_value.idxmax(), unit)})"
                 )
             else:
@@ -75,25 +74,24 @@ def main_finding(pairs: pd.DataFrame, breakdown: list[str], tuned: dict | None) 
             text += " The benefit depends on " + "; ".join(effects) + "."
         lines.append(text)
     if tuned is not None and len(tuned) > 1:
-        ordered = sorted(tuned.items(), key=lambda item: item[1]["value"])
-        best_value = ordered[0][1]["value"]
-        objective = ordered[0][1]["objective"]
+        ordered = sorted(tuned.items(), key=lambda item: item[1].value)
+        best_value = ordered[0][1].value
+        objective = ordered[0][1].objective
         unit = metric_unit(objective)
         lines.append(
             "With each controller's gains tuned under the same torque limit, the "
             f"{objective} is "
-            + ", ".join(
-                f"{name} {with_unit(entry['value'], unit, '.4g')}" for name, entry in ordered
-            )
-            + f": the worst is {ordered[-1][1]['value'] / best_value:.2f} times the best."
+            + ", ".join(f"{name} {with_unit(entry.value, unit, '.4g')}" for name, entry in ordered)
+            + f": the worst is {ordered[-1][1].value / best_value:.2f} times the best."
         )
     return lines
 
 
 def _with_interval(summary_row: pd.Series, name: str, scale: float = 1.0, digits: int = 3) -> str:
-    """``value [low, high]`` of column ``name`` of a :func:`.analysis.matched_summary` row."""
-    values = [summary_row[key] * scale for key in (name, f"{name} low", f"{name} high")]
-    return f"{values[0]:.{digits}f} [{values[1]:.{digits}f}, {values[2]:.{digits}f}]"
+    """:func:`.wording.with_interval` of column ``name`` of a :func:`.analysis.matched_summary`
+    row, times ``scale``."""
+    ends = (summary_row[key] * scale for key in (name, f"{name} low", f"{name} high"))
+    return with_interval(*ends, digits=digits)
 
 
 def matched_finding(summary: pd.DataFrame) -> list[str]:
@@ -135,7 +133,10 @@ def benefit_sentences(pairs: pd.DataFrame, breakdown: list[str]) -> list[str]:
     medians = {label: pairs[f"ratio {label}"].median() for label in ("x max", "y max", "phi max")}
     lines.append(
         f"- Overall ({len(pairs)} pairs), the maximum error with A-S is "
-        + ", ".join(f"{percent(medians[label])} in {label.split()[0]}" for label in medians)
+        + ", ".join(
+            f"{percent_change(medians[label], words=True)} in {label.split()[0]}"
+            for label in medians
+        )
         + " than with plain adaptive control (medians)."
     )
     for label in medians:
@@ -165,8 +166,8 @@ def benefit_sentences(pairs: pd.DataFrame, breakdown: list[str]) -> list[str]:
         unit = config_unit(label)
         lines.append(
             f"- {label}: the benefit is largest at {with_unit(best, unit)} (x error "
-            f"{percent(x_ratio[best])}) and smallest at {with_unit(worst, unit)} "
-            f"({percent(x_ratio[worst])})."
+            f"{percent_change(x_ratio[best], words=True)}) and smallest at {with_unit(worst, unit)} "
+            f"({percent_change(x_ratio[worst], words=True)})."
         )
     return lines
 
@@ -195,12 +196,12 @@ def controller_sentences(frame: pd.DataFrame) -> list[str]:
     return lines
 
 
-def gains_at_edges(tuned: dict) -> list[str]:
+def gains_at_edges(tuned: dict[str, TunedResult]) -> list[str]:
     """``"<controller> <gain> = <value> (range <low> to <high>)"`` for each tuned gain at the
-    edge of its search range (:func:`prr_experiments.search_spaces.edge_of_range`)."""
+    edge of its search range (:func:`prr_experiments.tuning.search_spaces.edge_of_range`)."""
     edges = []
     for controller, entry in tuned.items():
-        for gain, value in entry["gains"].items():
+        for gain, value in entry.gains.items():
             if edge_of_range(controller, gain, value):
                 low, high = SEARCH_SPACES[controller][gain]
                 unit = config_unit(f"controller.{gain}")
@@ -211,14 +212,14 @@ def gains_at_edges(tuned: dict) -> list[str]:
     return edges
 
 
-def tuned_section(tuned: dict) -> Section:
+def tuned_section(tuned: dict[str, TunedResult]) -> Section:
     """ "Each controller at its best": the ``prr-tune`` results, best first.
 
     Parameters
     ----------
-    tuned : dict
-        ``tuned.json``: for each controller, its study's best trial (see
-        :func:`prr_experiments.cli.tune.record`).
+    tuned : dict of str to TunedResult
+        ``tuned.json``: for each controller, its study's best trial
+        (:class:`prr_experiments.tuning.record.TunedResult`).
 
     Returns
     -------
@@ -232,20 +233,20 @@ def tuned_section(tuned: dict) -> Section:
         "at fixed gains, is the fair comparison of the controllers."
     )
     rows = []
-    for controller, entry in sorted(tuned.items(), key=lambda item: item[1]["value"]):
-        metrics = entry["metrics"]
+    for controller, entry in sorted(tuned.items(), key=lambda item: item[1].value):
+        metrics = entry.metrics
         rows.append(
             {
                 "controller": controller,
-                "conditions": " ".join(entry["overrides"]) or "paper experiment",
-                "trials": entry["trials"],
-                "torque limit (N*m)": entry["torque_limit_Nm"],
-                entry["objective"]: entry["value"],
+                "conditions": " ".join(entry.overrides) or "paper experiment",
+                "trials": entry.trials,
+                "torque limit (N*m)": entry.torque_limit_Nm,
+                entry.objective: entry.value,
                 "abs x max (mm)": abs(metrics["x_err_max_mm"]),
                 "abs y max (mm)": abs(metrics["y_err_max_mm"]),
                 "abs phi max (deg)": abs(metrics["phi_err_max_deg"]),
                 "max torque (N*m)": metrics["torque_max_Nm"],
-                "gains": ", ".join(f"{k}={v:.4g}" for k, v in entry["gains"].items()),
+                "gains": ", ".join(f"{k}={v:.4g}" for k, v in entry.gains.items()),
             }
         )
     edges = gains_at_edges(tuned)
@@ -254,19 +255,19 @@ def tuned_section(tuned: dict) -> Section:
             f"- At the edge of the search range (within a factor {EDGE_FACTOR:g} of a bound; a "
             "wider range might do better): " + "; ".join(edges) + "."
         )
-    synchronization = tuned.get("as", {}).get("gains", {}).get("Gamma")
+    synchronization = tuned["as"].gains.get("Gamma") if "as" in tuned else None
     if synchronization is not None and edge_of_range("as", "Gamma", synchronization) == "low":
         section.blocks.append(
             f"- The tuned A-S has Gamma = {with_unit(synchronization, config_unit('controller.Gamma'), '.3g')}, the bottom of its range: under "
             "these conditions the tuner switches the synchronization term off."
         )
-    trials = sorted({entry["trials"] for entry in tuned.values()})
+    trials = sorted({entry.trials for entry in tuned.values()})
     section.blocks.append(
         f"- With {', '.join(map(str, trials))} trials per controller, differences of a few "
         "percent between the tuned controllers may not survive more trials."
     )
     if len(rows) > 1:
-        objective = next(iter(tuned.values()))["objective"]
+        objective = next(iter(tuned.values())).objective
         unit = metric_unit(objective)
         best, runner_up = rows[0], rows[1]
         section.blocks.append(
