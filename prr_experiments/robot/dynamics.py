@@ -249,6 +249,12 @@ def joint_space_into(terms, theta, inertia_out, coriolis_out):
 
 
 @jit(inline=True)
+def _inverse_transpose_row(jac_inv, leg, vector):
+    """Entry ``leg`` of ``J_P^-T vector``: a generalized force mapped to slider ``leg`` (N)."""
+    return jac_inv[0, leg] * vector[0] + jac_inv[1, leg] * vector[1] + jac_inv[2, leg] * vector[2]
+
+
+@jit(inline=True)
 def regressor_into(terms, ref_rate, ref_accel, regressor_out):
     """Regressor ``Y(q, q_dot, u, u_dot)`` (3, 6) with ``H u_dot + C u + F_v u = Y theta``.
 
@@ -291,11 +297,7 @@ def regressor_into(terms, ref_rate, ref_accel, regressor_out):
                 total += mk[k, r, c] * pose_ref_accel[c] + nk[k, r, c] * pose_ref_rate[c]
             generalized[r] = total
         for leg in range(3):
-            regressor_out[leg, k] = (
-                jac_inv[0, leg] * generalized[0]
-                + jac_inv[1, leg] * generalized[1]
-                + jac_inv[2, leg] * generalized[2]
-            )
+            regressor_out[leg, k] = _inverse_transpose_row(jac_inv, leg, generalized)
     for leg in range(3):
         regressor_out[leg, FRICTION_INDEX] = ref_rate[leg]
     return True
@@ -339,11 +341,7 @@ def prediction_regressors_into(terms, pose_rate, momentum_out, coriolis_out, fri
                 mk[k, r, 0] * pose_rate[0] + mk[k, r, 1] * pose_rate[1] + mk[k, r, 2] * pose_rate[2]
             )
         for leg in range(3):
-            joint_momentum[leg] = (
-                jac_inv[0, leg] * generalized[0]
-                + jac_inv[1, leg] * generalized[1]
-                + jac_inv[2, leg] * generalized[2]
-            )
+            joint_momentum[leg] = _inverse_transpose_row(jac_inv, leg, generalized)
         for r in range(3):
             total = 0.0
             for c in range(3):
@@ -351,11 +349,7 @@ def prediction_regressors_into(terms, pose_rate, momentum_out, coriolis_out, fri
             coriolis_part[r] = total
         for leg in range(3):
             momentum_out[leg, k] = joint_momentum[leg]
-            coriolis_out[leg, k] = (
-                jac_inv[0, leg] * coriolis_part[0]
-                + jac_inv[1, leg] * coriolis_part[1]
-                + jac_inv[2, leg] * coriolis_part[2]
-            )
+            coriolis_out[leg, k] = _inverse_transpose_row(jac_inv, leg, coriolis_part)
             friction_out[leg, k] = 0.0
     for leg in range(3):
         momentum_out[leg, FRICTION_INDEX] = 0.0
