@@ -21,8 +21,8 @@ test: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/lint-imports
-	$(BIN)/ruff check prr_experiments hydra_plugins tests scripts
-	$(BIN)/ruff format --check prr_experiments hydra_plugins tests scripts
+	$(BIN)/ruff check prr_experiments hydra_plugins tests scripts notebooks
+	$(BIN)/ruff format --check prr_experiments hydra_plugins tests scripts notebooks
 
 bench: $(STAMP)
 	$(BIN)/prr-bench

@@ -12,10 +12,15 @@ defaults:
   - disturbance: none
   - actuator: ideal
   - mismatch: none
+  - population: none  # robots: each replicate a robot of its own (SPEC 16)
+  - tracking: none    # mlflow: every run logged to MLflow too (README, "Track runs in MLflow")
   - _self_
   - experiment: null
   - condition: null  # a robustness-study condition (conf/condition)
   - arm: null        # a study's controller arm (conf/arm)
+  # prr-run's sweeper: the whole sweep checked first, one composition per distinct combination
+  # of config-group choices (conf/hydra/sweeper/prr.yaml; README, "Sweeps").
+  - override hydra/sweeper: prr
 
 experiment_name: paper
 # Metric returned to sweepers (a key of metrics.json).

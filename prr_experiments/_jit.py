@@ -8,12 +8,20 @@ function from another file keeps a stale copy of it when only that other file ch
 cache therefore lives in a directory named after a hash of the numeric core's source (this
 file and the packages holding compiled functions, ``CORE_PACKAGES``;
 ``~/.cache/prr-experiments/numba-<hash>``, or ``$XDG_CACHE_HOME``): any change to the core
-compiles afresh, while a change to the reports or the CLI does not. A ``NUMBA_CACHE_DIR`` set
-by the user wins.
+compiles afresh, while a change to the reports or the CLI does not. The hash is of each file's
+syntax tree without its docstrings (comments and layout are not in it), so editing only those
+keeps the cache (numba still recompiles the functions of the edited file itself: it checks each
+function's own file, and what it keeps elsewhere is the same code). A ``NUMBA_CACHE_DIR`` set by
+the user wins.
+
+When that directory holds no compiled code yet, the first compilation of the process says so on
+stderr (one line: what is happening and about how long it takes).
 """
 
+import ast
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 # Every package that defines or imports compiled functions; a jitted function may only call
@@ -21,13 +29,26 @@ from pathlib import Path
 CORE_PACKAGES = ("robot", "control", "sim", "bench")
 
 
+def _code_of(source: bytes) -> bytes:
+    """What a module's source compiles to, for the cache key: its syntax tree without the
+    docstrings of the module, classes and functions (comments and layout are not in a tree)."""
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+                if isinstance(body[0].value.value, str):
+                    node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree).encode()
+
+
 def _source_hash() -> str:
     package = Path(__file__).parent
-    digest = hashlib.sha256(Path(__file__).read_bytes())
+    digest = hashlib.sha256(_code_of(Path(__file__).read_bytes()))
     for name in CORE_PACKAGES:
         for path in sorted((package / name).rglob("*.py")):
             digest.update(path.relative_to(package).as_posix().encode())
-            digest.update(path.read_bytes())
+            digest.update(_code_of(path.read_bytes()))
     return digest.hexdigest()[:16]
 
 
@@ -41,9 +62,60 @@ if "NUMBA_CACHE_DIR" not in os.environ:
 
 import numba  # noqa: E402
 from numba import njit  # noqa: E402
+from numba.core import event as numba_event  # noqa: E402
+from numba.core.caching import IndexDataCacheFile  # noqa: E402
 
 # If numba was imported before this module, its config read the environment already.
 numba.config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
+
+#: The line printed on stderr when the first compilation starts in an empty cache.
+FIRST_COMPILE_MESSAGE = (
+    "prr-experiments: compiling the numeric core into {cache} (first run of this version of "
+    "the core: about a minute of CPU time per control law; later runs load it in a second)"
+)
+
+
+def _cache_is_empty(cache: str) -> bool:
+    """True if ``cache`` holds no numba index file (``*.nbi``) yet."""
+    return not any(Path(cache).rglob("*.nbi"))
+
+
+class _FirstCompileNotice(numba_event.Listener):
+    """Prints :data:`FIRST_COMPILE_MESSAGE` once, when the first compilation starts."""
+
+    def __init__(self, cache: str):
+        self.cache = cache
+        self.printed = False
+
+    def on_start(self, event):
+        if not self.printed:
+            self.printed = True
+            print(FIRST_COMPILE_MESSAGE.format(cache=self.cache), file=sys.stderr, flush=True)
+
+    def on_end(self, event):
+        pass
+
+
+if _cache_is_empty(numba.config.CACHE_DIR):
+    numba_event.register("numba:compile", _FirstCompileNotice(numba.config.CACHE_DIR))
+
+
+def _or_miss(read, miss):
+    """numba's cache ``read``, with an unreadable file (truncated by a killed process or a
+    full disk, corrupted) a cache miss: numba then compiles and writes the entry anew, as it
+    does for a stale one, instead of raising ``UnpicklingError`` from every run."""
+
+    def read_or_miss(*args):
+        try:
+            return read(*args)
+        except Exception:  # noqa: BLE001 - any unreadable entry: compile, never crash
+            return miss
+
+    return read_or_miss
+
+
+IndexDataCacheFile._load_index = _or_miss(IndexDataCacheFile._load_index, {})
+IndexDataCacheFile.load = _or_miss(IndexDataCacheFile.load, None)
 
 
 #: The compile options of every compiled function (``error_model="numpy"``: see above); an

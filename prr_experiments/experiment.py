@@ -19,6 +19,7 @@ from prr_experiments.config.build import (
     build_effects,
     build_mismatch,
     build_payload,
+    build_population,
     build_robot,
     build_sim,
     build_trajectory,
@@ -27,13 +28,14 @@ from prr_experiments.config.build import (
 from prr_experiments.config.checks import plain, shown
 from prr_experiments.config.schema import defaults_of
 from prr_experiments.control import Controller
+from prr_experiments.control.coupling import coupling_parts
 from prr_experiments.control.decomposition import (
     applied_gain_metrics,
     decomposition_metrics,
     feedback_parts,
 )
 from prr_experiments.control.model_error import controller_model
-from prr_experiments.metrics import replicate_summary, run_metrics
+from prr_experiments.metrics import coupling_metrics, replicate_summary, run_metrics
 from prr_experiments.robot import PRRRobot
 from prr_experiments.sim import (
     PayloadSettings,
@@ -95,7 +97,8 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     error = build_mismatch(cfg.mismatch)
     # A random model error is drawn per replicate: each replicate has its own controller.
     controllers = []
-    for replicate in range(settings.replicates if error.random else 1):
+    first = settings.first_replicate
+    for replicate in range(first, first + (settings.replicates if error.random else 1)):
         try:
             model, theta_nominal = controller_model(robot, error, replicate)
         except ValueError as problem:
@@ -115,7 +118,15 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
         controllers.append(build_controller(cfg.controller, inputs))
     controller = controllers[0]
     try:
-        setup = prepare_run(robot, controllers, trajectory, settings, payload, effects)
+        setup = prepare_run(
+            robot,
+            controllers,
+            trajectory,
+            settings,
+            payload,
+            effects,
+            build_population(cfg.population),
+        )
     except RunSetupError as error:
         if error.key == "trajectory":
             raise ConfigError(_unusable_trajectory(cfg, error)) from error
@@ -149,13 +160,17 @@ def _unusable_trajectory(cfg: DictConfig, error: Exception) -> str:
 
 
 def _measured(controller: Controller, result: SimulationResult, references) -> dict:
-    """:func:`run_metrics` plus, for a completed run of the printed adaptive law, the RMS of
-    its feedback's parts (:mod:`prr_experiments.control.decomposition`)."""
+    """:func:`run_metrics` plus, for a completed run, the coupling's share of its feedback
+    force (:mod:`prr_experiments.control.coupling`) and, for the printed adaptive law, the RMS
+    of its feedback's parts (:mod:`prr_experiments.control.decomposition`)."""
     metrics = run_metrics(result)
     if result.ok:
         parts = feedback_parts(controller, result, references)
         if parts is not None:
             metrics.update(decomposition_metrics(parts))
+        split = coupling_parts(controller, result, references, parts)
+        if split is not None:
+            metrics.update(coupling_metrics(split.feedback, split.coupling))
     return metrics
 
 
@@ -171,12 +186,16 @@ def run_experiment(cfg: DictConfig) -> ExperimentOutcome:
     if built.settings.replicates == 1:
         result = execute(built.setup)
         metrics = _measured(built.controller, result, references)
+        (replicate,) = built.setup.replicates
+        if replicate.draw is not None or replicate.index:
+            # Which robot and seeds, for a run of one replicate of a study.
+            metrics = {**replicate.columns(), **metrics}
         return ExperimentOutcome(result, {**metrics, **gains}, built)
     results = execute_replicates(built.setup)
     per_replicate = []
     for replicate, result in zip(built.setup.replicates, results, strict=True):
         measured = _measured(replicate.controller, result, references)
-        row = {"replicate": replicate.index, **replicate.seeds, **measured}
+        row = {**replicate.columns(), **measured}
         if cfg.mismatch.get("random"):
             row["mismatch_seed"] = int(cfg.mismatch.seed) + replicate.index
         per_replicate.append(row)

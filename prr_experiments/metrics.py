@@ -11,12 +11,17 @@ import math
 
 import numpy as np
 
+from prr_experiments.control.gains import leg_laplacian
 from prr_experiments.robot import ESTIMABLE_PARAMETER_NAMES, PARAMETER_NAMES
 
 AXES = ("x", "y", "phi")
 #: Factor from SI to report units for each pose axis.
 AXIS_SCALE = {"x": 1e3, "y": 1e3, "phi": 180.0 / np.pi}
 AXIS_UNIT = {"x": "mm", "y": "mm", "phi": "deg"}
+#: Path speed (m/s) at or below which the contour error is the whole position error: the
+#: contouring law's default ``v_min`` (``controller=contouring``), so that the metric and the
+#: law agree on where the path has a direction.
+CONTOUR_SPEED_THRESHOLD = 1e-3
 
 
 def signed_max(values: np.ndarray, axis: int = 0) -> np.ndarray:
@@ -68,6 +73,126 @@ def relative_error(estimate: np.ndarray, truth: np.ndarray) -> np.ndarray:
     return out
 
 
+def contour_error(
+    position_error: np.ndarray,
+    path_rate: np.ndarray,
+    v_min: float = CONTOUR_SPEED_THRESHOLD,
+) -> np.ndarray:
+    """The platform's contour error ``eps_c = n^T (p - p_d)`` at each sample (SPEC 15).
+
+    ``n`` is the desired path's normal, the tangent ``p_d_dot / |p_d_dot|`` turned by +90 deg;
+    where ``|p_d_dot| <= v_min`` the path has no direction and ``eps_c`` is the whole position
+    error ``|p - p_d|``. An offset along the path is no contour error; an offset across it is.
+
+    Parameters
+    ----------
+    position_error : numpy.ndarray, shape (n, 2)
+        ``p - p_d`` (m): on the true pose for the metrics (simulation truth).
+    path_rate : numpy.ndarray, shape (n, 2) or (n, 3)
+        The desired platform velocity ``p_d_dot`` (m/s; a third column, the rotation rate, is
+        ignored).
+    v_min : float
+        The path speed (m/s) at or below which the whole position error counts.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        ``eps_c`` (m), signed where the path moves (positive to the left of the path).
+    """
+    offset = np.asarray(position_error, dtype=float)[:, :2]
+    rate = np.asarray(path_rate, dtype=float)[:, :2]
+    speed = np.hypot(rate[:, 0], rate[:, 1])
+    moving = speed > v_min
+    safe = np.where(moving, speed, 1.0)
+    across = (-rate[:, 1] * offset[:, 0] + rate[:, 0] * offset[:, 1]) / safe
+    return np.where(moving, across, np.hypot(offset[:, 0], offset[:, 1]))
+
+
+def leg_synchronization_error(tracking_error: np.ndarray) -> np.ndarray:
+    """The legs' synchronization error ``L e`` (Sun 2003; SPEC 15) at each sample.
+
+    ``(L e)_i = 2 e_i - e_{i+1} - e_{i-1}`` with ``L`` the legs' Laplacian
+    (:func:`~prr_experiments.control.gains.leg_laplacian`): zero when every leg has the same
+    error, whatever its size.
+
+    Parameters
+    ----------
+    tracking_error : numpy.ndarray, shape (n, 3)
+        The leg errors ``e = q - q_d`` (m).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 3)
+        ``L e`` (m).
+    """
+    return np.asarray(tracking_error, dtype=float) @ leg_laplacian().T
+
+
+def norm_rms(values: np.ndarray) -> float:
+    """RMS over the samples of the norm over the legs, of the finite rows; NaN if none is.
+
+    Parameters
+    ----------
+    values : numpy.ndarray, shape (n, 3)
+        A vector per sample (any unit; the result has the same).
+    """
+    norms = np.linalg.norm(np.asarray(values, dtype=float), axis=1)
+    norms = norms[np.isfinite(norms)]
+    return float(np.sqrt(np.mean(norms**2))) if norms.size else math.nan
+
+
+def coupling_share(coupling: np.ndarray, feedback: np.ndarray) -> float:
+    """The part of a law's feedback force that couples the legs, as a share of that force.
+
+    Parameters
+    ----------
+    coupling : numpy.ndarray, shape (n, 3)
+        The inter-leg part of the feedback force (N): the law's feedback minus its diagonal
+        partner's at the same controller state
+        (:func:`prr_experiments.control.coupling.coupling_parts`).
+    feedback : numpy.ndarray, shape (n, 3)
+        The law's feedback force (N), the same samples.
+
+    Returns
+    -------
+    float
+        ``RMS |coupling| / RMS |feedback|`` (norms over the legs, RMS over the samples where
+        both are finite): 0 for a diagonal law; NaN when the feedback is zero throughout.
+    """
+    coupling, feedback = np.asarray(coupling, dtype=float), np.asarray(feedback, dtype=float)
+    finite = np.all(np.isfinite(coupling), axis=1) & np.all(np.isfinite(feedback), axis=1)
+    size = norm_rms(feedback[finite])
+    return norm_rms(coupling[finite]) / size if size > 0 else math.nan
+
+
+def coupling_metrics(feedback: np.ndarray, coupling: np.ndarray) -> dict[str, float]:
+    """``feedback_force_rms_N`` and ``coupling_force_rms_N`` (RMS over the samples of the norm
+    over the legs, N) and their ratio ``coupling_share`` (:func:`coupling_share`), from a
+    law's feedback force and its inter-leg part, each (n, 3) in N."""
+    finite = np.all(np.isfinite(coupling), axis=1) & np.all(np.isfinite(feedback), axis=1)
+    return {
+        "feedback_force_rms_N": norm_rms(feedback[finite]),
+        "coupling_force_rms_N": norm_rms(coupling[finite]),
+        "coupling_share": coupling_share(coupling, feedback),
+    }
+
+
+def synchronization_metrics(result) -> dict[str, float]:
+    """The synchronization family's metrics of a run on the simulation's truth (SPEC 15).
+
+    Keys: ``contour_err_rms_mm`` and ``contour_err_max_mm`` (RMS and largest ``|eps_c|`` of
+    :func:`contour_error` on the true pose, mm) and ``leg_sync_err_rms_mm`` (RMS of ``|L e|``,
+    :func:`leg_synchronization_error` of the true slider positions' errors ``q - q_d``, mm).
+    """
+    contour = np.abs(contour_error(result.pose_error[:, :2], result.pose_rate_desired)) * 1e3
+    legs = leg_synchronization_error(result.q - result.q_desired) * 1e3
+    return {
+        "contour_err_rms_mm": float(rms(contour)),
+        "contour_err_max_mm": float(np.max(contour)),
+        "leg_sync_err_rms_mm": norm_rms(legs),
+    }
+
+
 def axis_key(axis: str, statistic: str) -> str:
     """Name of a pose-error metric, e.g. ``x_err_max_mm``."""
     return f"{axis}_err_{statistic}_{AXIS_UNIT[axis]}"
@@ -88,6 +213,9 @@ def objective_names() -> list[str]:
         "tracking_err_max_mm",
         "torque_chatter_rms_Nm",
         "friction_work_J",
+        "contour_err_rms_mm",
+        "contour_err_max_mm",
+        "leg_sync_err_rms_mm",
     ]
     for leg in (1, 2, 3):
         names += [f"e{leg}_rms_mm", f"e{leg}_max_mm", f"eps{leg}_rms_mm_s", f"eps{leg}_max_mm_s"]
@@ -141,6 +269,7 @@ def run_metrics(result) -> dict[str, float | str | bool]:
         metrics[f"eps{leg + 1}_max_mm_s"] = float(signed_max(eps))
     metrics["torque_chatter_rms_Nm"] = chattering(result.torque)
     metrics["friction_work_J"] = friction_work(result.time, result.friction_force, result.q_dot)
+    metrics.update(synchronization_metrics(result))
     if "constraint_residual_max_m" in result.metadata:
         metrics["constraint_residual_max_m"] = result.metadata["constraint_residual_max_m"]
     final_error = relative_error(result.theta_hat[-1], result.theta_true)

@@ -19,9 +19,11 @@ from pathlib import Path
 
 import yaml
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Glob
 from hydra.errors import HydraException, MissingConfigException
 from omegaconf.errors import OmegaConfBaseException
 
+from prr_experiments.allowed import ALLOWED
 from prr_experiments.config import schema
 from prr_experiments.config.checks import unknown_key_message
 
@@ -72,6 +74,10 @@ def _missing_key(schema_type: type, path: list[str]) -> tuple[str, type] | None:
 
 
 def _values(override) -> list[str]:
+    """The values an override takes; a ``glob(...)`` of a group, the shipped options it
+    matches (Hydra expands it against every option, which needs its config loader)."""
+    if isinstance(override.value(), Glob):
+        return override.value().filter(sorted(option_schemas().get(override.key_or_group, {})))
     if override.is_sweep_override():
         return [str(value) for value in override.sweep_string_iterator()]
     return [str(override.value())]
@@ -87,6 +93,8 @@ def _field_type(schema_type: type, path: list[str]):
 
 def _bad_bool(key: str, override) -> str | None:
     """OmegaConf reads any integer as a bool (-1 is true); only true/false, 1/0 are meant."""
+    if isinstance(override.value(), Glob):
+        return None  # options of a group, not values of a key: Hydra refuses it when composing
     values = list(override.sweep_iterator()) if override.is_sweep_override() else [override.value()]
     for value in values:
         if (
@@ -182,6 +190,21 @@ def _expected(schema_type: type | None, key: str) -> str:
     return f"null or {kind}" if nullable else kind
 
 
+def _scalar_for_list(key: str, owner: type, leaf: str, value) -> str:
+    """One value typed for a list key (``friction.coulomb=10``): refused, saying the list to
+    write. A scalar is not read as "the same for every entry": ``friction.coulomb=10,10,10``
+    is then a sweep of three values in Hydra's syntax, not a list, and one spelling of a
+    list for the command line, config files and sweeps keeps that visible."""
+    item = next(item for item in dataclasses.fields(owner) if item.name == leaf)
+    spec = item.metadata.get(ALLOWED)
+    wanted = getattr(spec, "text", "a list")
+    shape = getattr(spec, "shape", ())
+    message = f"{key} = {value!r} is not allowed: {wanted}, not one value"
+    if len(shape) == 1:
+        message += f"; the same on each: {key}=[{','.join([str(value)] * shape[0])}]"
+    return message
+
+
 def explain(error: BaseException) -> str:
     """A composition error as ``<key> = <value> is not allowed: <what is allowed>``."""
     if isinstance(error, MissingConfigException):
@@ -229,6 +252,8 @@ def explain(error: BaseException) -> str:
     if type(cause).__name__ == "ConfigTypeError" and "deletion" in str(cause):
         return f"~{full_key}: removing a key is not allowed"
     value = getattr(cause, "value", None)
+    if "is not a ListConfig" in str(cause) and dataclasses.is_dataclass(owner):
+        return _scalar_for_list(full_key, owner, leaf, value) + where_file
     expected = _expected(owner if dataclasses.is_dataclass(owner) else None, leaf)
     if "[" in full_key:
         expected = "a list of numbers" if "Float" in str(cause) else f"entries of {expected}"

@@ -17,6 +17,9 @@ WARM_RUNS = (
     (),
     ("controller=pd",),
     ("controller.variant=lyapunov",),
+    ("controller=cross_coupled",),
+    ("controller=contouring",),
+    ("controller=contouring", "controller.base=pd"),
     ("sim.integrator=scipy",),
 )
 

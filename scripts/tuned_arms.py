@@ -1,10 +1,12 @@
 """Write the robustness study's tuned arms (conf/arm/*_tuned.yaml) from prr-tune results.
 
-    python scripts/tuned_arms.py outputs/tune3/as/tuned.json outputs/tune3/adaptive/tuned.json \
-        outputs/tune3/pd/tuned.json
+    python scripts/tuned_arms.py outputs/tune5/as/tuned.json outputs/tune5/adaptive/tuned.json \
+        outputs/tune5/pd/tuned.json outputs/tune5/cross_coupled/tuned.json \
+        outputs/tune5/contouring/tuned.json
 
-Each arm is the tuned controller with its best gains; ``matched_tuned`` is the gain-matched
-plain adaptive controller of the tuned A-S gains (``controller=adaptive_matched``).
+Each arm is the tuned controller with its best gains; a synchronizing law's diagonal partner
+(``matched_tuned``: the gain-matched plain adaptive controller of the tuned A-S gains,
+``cross_coupled_diagonal_tuned``, ``contouring_diagonal_tuned``) carries its law's tuned gains.
 """
 
 from __future__ import annotations
@@ -15,6 +17,13 @@ from pathlib import Path
 from prr_experiments.tuning.record import read_tuned
 
 ARMS = Path(__file__).resolve().parents[1] / "conf" / "arm"
+#: A synchronizing law's diagonal partner arm (SPEC 15) and its controller: the law's tuned gains
+#: with the inter-leg part removed (A-S's partner is the gain-matched plain adaptive law).
+PARTNERS = {
+    "as": ("matched_tuned", "adaptive_matched"),
+    "cross_coupled": ("cross_coupled_diagonal_tuned", "cross_coupled_diagonal"),
+    "contouring": ("contouring_diagonal_tuned", "contouring_diagonal"),
+}
 
 
 def arm_yaml(name: str, controller: str, gains: dict, source: str, note: str) -> str:
@@ -40,11 +49,9 @@ def main(paths: list[str]) -> None:
         for controller, result in records.items():
             gains = result.gains
             written = {f"{controller}_tuned": (controller, f"{controller} at its best")}
-            if controller == "as":
-                written["matched_tuned"] = (
-                    "adaptive_matched",
-                    "plain adaptive with the tuned A-S's e_dot and e gains",
-                )
+            if controller in PARTNERS:
+                arm, kind = PARTNERS[controller]
+                written[arm] = (kind, f"the diagonal partner of the tuned {controller}, its gains")
             for name, (kind, note) in written.items():
                 (ARMS / f"{name}.yaml").write_text(arm_yaml(name, kind, gains, path, note))
                 print(f"wrote {ARMS / name}.yaml")

@@ -115,6 +115,13 @@ def run_case(overrides: list[str]) -> dict:
     }
 
 
+def _recorded_keys(now: dict, recorded: dict) -> dict:
+    """``now``'s metrics of the keys ``recorded`` has, in its order (every one must be there)."""
+    missing = sorted(set(recorded) - set(now))
+    assert not missing, f"recorded metrics no longer computed: {missing}"
+    return {key: now[key] for key in recorded}
+
+
 def _recorded() -> dict:
     return json.loads(GOLDEN.read_text())
 
@@ -130,10 +137,12 @@ def test_golden_run(name):
             f"{name}: the run's arrays are not bit for bit the recorded ones"
         )
         # Through JSON, where NaN equals NaN.
-        assert json.dumps(now["metrics"]) == json.dumps(case["metrics"])
+        assert json.dumps(_recorded_keys(now["metrics"], case["metrics"])) == json.dumps(
+            case["metrics"]
+        )
         return
     # Another CPU: the same numbers to rounding.
-    assert set(now["metrics"]) == set(case["metrics"])
+    _recorded_keys(now["metrics"], case["metrics"])
     for key, value in case["metrics"].items():
         got = now["metrics"][key]
         if isinstance(value, float) and not math.isnan(value):

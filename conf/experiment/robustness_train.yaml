@@ -6,9 +6,14 @@
 #     that prr-tune can use it as its training set)
 # Eight conditions on the paper move at 0.2x speed; each condition preset
 # (conf/condition/train_*.yaml) states its effect and magnitude. Every run has realistic
-# measurement noise (1 um, 0.1 mm/s rms) and 5 replicates (sensor seeds 0-4), and the
-# same 5 N*m torque limit (a motor with about 5x the move's 1 N*m peak).
+# measurement noise (1 um, 0.1 mm/s rms) and 5 replicates, each a robot of its own (SPEC 16,
+# conf/population/robots.yaml: training robots from seeds 7000-7004; the held-out study's come
+# from 9000 on), and the same 5 N*m torque limit (a motor with about 5x the move's 1 N*m peak).
+defaults:
+  - override /population: robots
 experiment_name: robustness_train
+population:
+  seed: 7000
 report:
   name: robustness-train
 sim:

@@ -17,7 +17,12 @@ hydra-submitit-launcher's SLURM launcher, with what a sweep on a real cluster ne
 - **a warm numba cache**: with ``warm_cache`` one ``prr-warm`` job runs first and the array
   starts after it (``--dependency=afterany``), so the array's jobs load the compiled core
   instead of each compiling it;
-- arrays of at most ``max_array_size`` jobs (SLURM's ``MaxArraySize`` is 1001 by default).
+- arrays of at most ``max_array_size`` jobs (SLURM's ``MaxArraySize`` is 1001 by default);
+- **each array task runs its job through prr-run's job runner**
+  (:func:`hydra_plugins.prr_sweeper._job.execute_sweep_job`): a job whose config cannot be
+  composed is its ``invalid_config`` result, as under the basic and joblib launchers. A task
+  composes its own config (Hydra's composition, exactly the sweeper's): the sweep's group
+  compositions do not travel with every task.
 """
 
 # No `from __future__ import annotations`: Hydra's plugin scan runs this module before it is
@@ -30,10 +35,12 @@ from typing import Any
 
 from hydra.core.config_store import ConfigStore
 from hydra.core.utils import JobReturn, JobStatus
+from hydra.types import HydraContext
 from hydra_plugins.hydra_submitit_launcher.config import BaseQueueConf, SlurmQueueConf
 from hydra_plugins.hydra_submitit_launcher.submitit_launcher import SlurmLauncher
-from omegaconf import OmegaConf, open_dict
+from omegaconf import DictConfig, OmegaConf, open_dict
 
+from hydra_plugins.prr_sweeper._job import execute_sweep_job, failed_job_config
 from prr_experiments.cli.callbacks import recorded_total, sweep_progress
 from prr_experiments.cli.resume import finished_metrics, objective_value
 from prr_experiments.cli.slurm_queue import (
@@ -44,6 +51,7 @@ from prr_experiments.cli.slurm_queue import (
     wait_for_jobs,
 )
 from prr_experiments.io import JOB_FAILURE_FILE, METRICS_FILE, write_json
+from prr_experiments.overrides import COMPOSITION_ERRORS
 
 JOB_FAILED = "job_failed"
 
@@ -81,6 +89,13 @@ ConfigStore.instance().store(
 def _check(key: str, value, allowed: str, ok: bool) -> None:
     if not ok:
         raise ValueError(f"hydra.launcher.{key} = {value!r} is not allowed: {allowed}")
+
+
+def _slurm_job_id(config: DictConfig, index: int) -> str:
+    """The job id submitit's launcher gives a job: SLURM's, from inside the job."""
+    import submitit
+
+    return submitit.JobEnvironment().job_id
 
 
 @dataclass
@@ -132,12 +147,49 @@ class PrrSlurmLauncher(SlurmLauncher):
         executor.update_parameters(**params)
         return executor
 
+    def __call__(
+        self,
+        sweep_overrides: list[str],
+        job_dir_key: str,
+        job_num: int,
+        job_id: str,
+        singleton_state: dict,
+    ) -> JobReturn:
+        """One array task, on its node: the job through prr-run's job runner (submitit's
+        ``__call__`` runs Hydra's; the job id is SLURM's, as there)."""
+        return execute_sweep_job(
+            job_num,
+            list(sweep_overrides),
+            self.hydra_context,
+            self.config,
+            self.task_function,
+            _slurm_job_id,
+            singleton_state=singleton_state,
+        )
+
+    def __getstate__(self) -> dict:
+        """What every array task unpickles: this launcher without the sweep's compositions
+        (192 of them in the robustness study; a task composes the one it needs)."""
+        state = dict(self.__dict__)
+        context = state.get("hydra_context")
+        # By its method, not its class: Hydra's plugin scan executes plugin modules again.
+        only = getattr(getattr(context, "config_loader", None), "only", None)
+        if only is not None:
+            state["hydra_context"] = HydraContext(
+                config_loader=only([]), callbacks=context.callbacks
+            )
+        return state
+
     def _run_dir(self, sweep_dir: Path, index: int, overrides: list[str]) -> Path:
-        """Where job ``index`` writes, as Hydra's ``run_job`` will compute it."""
+        """Where job ``index`` writes, as the job runner will compute it."""
         subdir = OmegaConf.to_container(self.config.hydra.sweep, resolve=False)["subdir"]
         if subdir == "${hydra.job.num}":
             return sweep_dir / str(index)
-        config = self.hydra_context.config_loader.load_sweep_config(self.config, overrides)
+        try:
+            config = self.hydra_context.config_loader.load_sweep_config(self.config, overrides)
+        except COMPOSITION_ERRORS:
+            failed = failed_job_config(self.config, overrides, index)
+            return Path(str(failed.hydra.runtime.output_dir))
         with open_dict(config.hydra.job):
             config.hydra.job.num = index
         return sweep_dir / str(config.hydra.sweep.subdir)

@@ -30,7 +30,7 @@ class NumpyModel:
         self.normals = geometry.guide_directions @ ROTATE.T
         self.joints = geometry.platform_joints
         self.branches = geometry.branches
-        self.length = geometry.link_length
+        self.length = geometry.link_lengths  # (3,), one per leg
 
     def inverse_kinematics(self, pose):
         rotation = np.array(
@@ -73,11 +73,11 @@ class NumpyModel:
         centre_rate = 0.5 * (u_j_rate + k_b_rate)
         d_map = k_b - u_j
         d_map_rate = k_b_rate - u_j_rate
-        spin = np.einsum("li,lic->lc", d @ ROTATE.T, d_map) / self.length**2
+        spin = np.einsum("li,lic->lc", d @ ROTATE.T, d_map) / self.length[:, None] ** 2
         spin_rate = (
             np.einsum("li,lic->lc", d_rate @ ROTATE.T, d_map)
             + np.einsum("li,lic->lc", d @ ROTATE.T, d_map_rate)
-        ) / self.length**2
+        ) / self.length[:, None] ** 2
         mass_basis = np.zeros((5, 3, 3))
         bias_basis = np.zeros((5, 3, 3))
         mass_basis[0] = np.diag([1.0, 1.0, 0.0])

@@ -1,9 +1,9 @@
-"""``prr-bench [--json PATH] [--sweep-runs N] [--no-sweep] [--no-first-run] [--study
-[--study-dir DIR]]``.
+"""``prr-bench [--json PATH] [--sweep-runs N] [--no-sweep] [--no-first-run] [--sweeper
+prr|basic] [--study [--study-dir DIR]]``.
 
 Times, in one process, the compiled core and the plain-numpy reference of
 :mod:`prr_experiments.bench.numpy_twin` on the same work, prints the ratios and checks each
-figure against issue 14's targets (:data:`TARGETS`):
+figure against issues 14 and 23's targets (:data:`prr_experiments.bench.report.TARGETS`):
 
 * one plant right-hand side ``d/dt (X, X_dot, z)`` (what the loop integrates);
 * one controller step (A-S, composite estimator: FK, regressor, estimator update);
@@ -14,11 +14,12 @@ figure against issue 14's targets (:data:`TARGETS`):
   steady state, including the per-run Python setup;
 * the first paper run of a new process, with compilation (empty numba cache) and with the
   on-disk cache (measured in child processes, since this one has compiled already);
-* Hydra's composition of one job's config, and the per-job overhead of a serial sweep beyond
-  it (:mod:`prr_experiments.bench.sweeps`);
-* a sweep of ``--sweep-runs`` paper variants through ``prr-run --multirun`` with the joblib
-  launcher on 2 cores, wall time including Hydra;
-* with ``--study``: the held-out robustness grid through joblib, its wall time and efficiency.
+* Hydra's composition of one job's config, and what a job of a serial value sweep costs
+  beyond its simulation (:mod:`prr_experiments.bench.sweeps`);
+* a sweep of ``--sweep-runs`` paper variants, and a 1,000-job value sweep with its report,
+  through ``prr-run --multirun`` with the joblib launcher on 2 cores, wall time;
+* with ``--study``: the held-out robustness grid through joblib, its wall time, efficiency
+  and time before its first job.
 """
 
 from __future__ import annotations
@@ -27,23 +28,28 @@ import argparse
 import json
 import os
 import platform
-import subprocess
-import sys
-import tempfile
 import time
 from pathlib import Path
 
 import numba
 import numpy as np
 
+from prr_experiments import options
 from prr_experiments import trajectories as tr
 from prr_experiments._jit import jit
+from prr_experiments.allowed import Integer
 from prr_experiments.bench.numpy_twin import NumpyController, NumpyModel, numpy_closed_loop
+from prr_experiments.bench.replicates import bench_replicates
+from prr_experiments.bench.report import report
 from prr_experiments.bench.sweeps import (
     STUDY,
+    SWEEPERS,
     bench_compose,
+    bench_first_run,
     bench_job_overhead,
     bench_study,
+    bench_sweep,
+    bench_sweep_1000,
 )
 from prr_experiments.bench.timing import best_time
 from prr_experiments.control import as_controller
@@ -65,20 +71,8 @@ from prr_experiments.sim.plant_dynamics import (
     rk4_period_into,
 )
 from prr_experiments.sim.records import PayloadSchedule, References, new_run_log
-from prr_experiments.sim.setup import plant_model, prepare_run, reference_samples, sample_times
-
-#: Issue 14's targets (us, ms, s; the ratio one is against MuJoCo's mj_step, same process).
-#: The per-job overhead is judged beyond both of Hydra's compositions of each job
-#: (``sweep_job_overhead_ms`` still counts the second one, so it is reported, not judged).
-TARGETS = {
-    "plant_derivative_us": 0.4,
-    "controller_step_us": 5.0,
-    "paper_run_ms": 4.0,
-    "control_period_us": 10.0,
-    "control_period_over_mujoco_step": 0.7,
-    "sweep_job_overhead_beyond_hydra_ms": 50.0,
-    "study_efficiency": 0.75,
-}
+from prr_experiments.sim.run_records import plant_model
+from prr_experiments.sim.setup import prepare_run, reference_samples, sample_times
 
 
 @jit
@@ -243,33 +237,6 @@ def bench_control_period(robot, trajectory, controller_factory) -> dict:
     }
 
 
-#: One job of the held-out robustness grid (20 replicates, measurement noise, 5 N*m limit).
-REPLICATE_JOB = ["experiment=robustness", "condition=circle_step_leg2", "arm=as_paper"]
-
-
-def bench_replicates(cores: int) -> dict:
-    """The replicates of one study job in the compiled core: one after another
-    (``run_replicates``) against spread over ``cores`` threads (``run_replicates_parallel``,
-    ``sim.threads``), including each replicate's result assembly."""
-    import dataclasses
-
-    from prr_experiments.experiment import build_experiment, load_config
-    from prr_experiments.sim.simulate import execute_replicates
-
-    setup = build_experiment(load_config(REPLICATE_JOB)).setup
-    out = {"replicates_job": " ".join(REPLICATE_JOB), "replicates": len(setup.replicates)}
-    for label, threads in (("serial", 1), ("parallel", cores)):
-        settings = dataclasses.replace(setup.settings, threads=threads)
-        threaded = dataclasses.replace(setup, settings=settings)
-        execute_replicates(threaded)
-        out[f"replicates_{label}_s"] = best_time(
-            lambda job=threaded: execute_replicates(job), repeat=3
-        )
-    out["replicates_threads"] = cores
-    out["replicates_parallel_speedup"] = out["replicates_serial_s"] / out["replicates_parallel_s"]
-    return out
-
-
 def bench_mujoco_step(robot, trajectory, controller_factory) -> dict:
     """MuJoCo's ``mj_step`` alone (RK4, one step per 10 kHz period) on the project's MJCF of
     the same robot, from the paper move's first state with held slider forces."""
@@ -334,169 +301,10 @@ def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
     return out
 
 
-FIRST_RUN = (
-    "import time; t0 = time.perf_counter(); "
-    "from prr_experiments.experiment import load_config, run_experiment; "
-    "t1 = time.perf_counter(); run_experiment(load_config(['output.figures=false'])); "
-    "t2 = time.perf_counter(); print(t1 - t0, t2 - t1)"
-)
-
-
-def bench_first_run() -> dict:
-    """First paper run in a new process: empty numba cache, then the on-disk cache."""
-    out = {}
-    with tempfile.TemporaryDirectory() as cache:
-        for label in ("compile", "cached"):
-            environment = dict(os.environ, NUMBA_CACHE_DIR=cache)
-            process = subprocess.run(
-                [sys.executable, "-c", FIRST_RUN],
-                capture_output=True,
-                text=True,
-                env=environment,
-                check=True,
-            )
-            imports, first = (float(value) for value in process.stdout.split()[-2:])
-            out[f"first_run_{label}_s"] = first
-            out[f"first_run_{label}_import_s"] = imports
-    return out
-
-
-def bench_sweep(runs: int, paper_numpy_ms: float) -> dict:
-    """``runs`` paper variants via ``prr-run --multirun`` with joblib on 2 cores."""
-    payloads = max(1, runs // 10)
-    rates = runs // payloads
-    masses = ",".join(f"{0.1 * k:g}" for k in range(payloads))
-    control_rates = ",".join(str(10_000 + 100 * k) for k in range(rates))
-    executable = Path(sys.executable).parent / "prr-run"
-    with tempfile.TemporaryDirectory() as folder:
-        command = [
-            str(executable),
-            "--multirun",
-            "hydra/launcher=joblib",
-            "hydra.launcher.n_jobs=2",
-            f"payload.mass={masses}",
-            f"sim.control_rate={control_rates}",
-            "output.figures=false",
-            f"hydra.sweep.dir={folder}/sweep",
-        ]
-        start = time.perf_counter()
-        subprocess.run(command, capture_output=True, text=True, check=True, cwd=folder)
-        wall = time.perf_counter() - start
-        done = len(list(Path(folder, "sweep").glob("*/metrics.json")))
-    return {
-        "sweep_runs": done,
-        "sweep_wall_s": wall,
-        "sweep_per_run_s": wall / max(done, 1),
-        "sweep_numpy_estimate_s": done * paper_numpy_ms / 1e3 / 2,
-    }
-
-
-def _target_rows(numbers: dict) -> list[str]:
-    """Each measured figure beside its target, with a verdict."""
-    if "mujoco_step_us" in numbers:
-        numbers["control_period_over_mujoco_step"] = (
-            numbers["control_period_us"] / numbers["mujoco_step_us"]
-        )
-    lines = [f"{'target check':34s}{'measured':>12s}{'target':>12s}"]
-    higher_is_better = {"study_efficiency"}
-    for key, target in TARGETS.items():
-        if key not in numbers:
-            continue
-        value = numbers[key]
-        met = value >= target if key in higher_is_better else value <= target
-        sign = ">=" if key in higher_is_better else "<="
-        lines.append(
-            f"  {key:32s}{value:12.3f}{sign:>6s}{target:6g}  {'met' if met else 'NOT met'}"
-        )
-    return lines
-
-
-def report(numbers: dict) -> str:
-    rows = [
-        ("plant derivative (us)", "plant_derivative_us", "plant_derivative_numpy_us"),
-        ("controller step (us)", "controller_step_us", "controller_step_numpy_us"),
-        ("paper run, steady (ms)", "paper_run_ms", "paper_run_numpy_ms"),
-    ]
-    lines = [f"{'':34s}{'compiled':>12s}{'numpy':>12s}{'ratio':>10s}"]
-    for label, ours, reference in rows:
-        ratio = numbers[reference] / numbers[ours]
-        lines.append(f"{label:34s}{numbers[ours]:12.3f}{numbers[reference]:12.1f}{ratio:9.0f}x")
-    lines.append(
-        f"{'  per evaluation inside RK4 (us)':34s}{numbers['plant_derivative_in_rk4_us']:12.3f}"
-        "   (one RK4 period / 4: with the step's own work)"
-    )
-    python_call = numbers["plant_derivative_python_call_us"]
-    lines.append(f"{'  one plant call from Python (us)':34s}{python_call:12.3f}")
-    lines.append(f"{'  paper run / real time':34s}{numbers['paper_run_ms'] / 30.0:12.3f}")
-    lines.append(
-        f"{'control period, compiled loop (us)':34s}{numbers['control_period_us']:12.2f}"
-        f"   (A-S + composite estimator + FK + {numbers['control_period_substeps']} RK4 step(s)"
-        " + checks + log)"
-    )
-    lines.append(
-        f"{'  ... with every effect on (us)':34s}{numbers['control_period_effects_us']:12.2f}"
-        f"   ({numbers['control_period_effects_substeps']} RK4 steps: LuGre, noise disturbance,"
-        " lag, delay, gain errors, torque and sensor noise)"
-    )
-    if "replicates_serial_s" in numbers:
-        lines.append(
-            f"{'one study job, replicates (s)':34s}{numbers['replicates_serial_s']:12.3f}"
-            f"   ({numbers['replicates']} one after another; on {numbers['replicates_threads']}"
-            f" threads {numbers['replicates_parallel_s']:.3f} s,"
-            f" {numbers['replicates_parallel_speedup']:.2f}x)"
-        )
-    if "mujoco_step_us" in numbers:
-        lines.append(
-            f"{'MuJoCo mj_step alone (us)':34s}{numbers['mujoco_step_us']:12.2f}"
-            "   (RK4, one step per period, called from Python)"
-        )
-    if "period_mujoco_us" in numbers:
-        lines.append(
-            f"{'  per period, MuJoCo plant (us)':34s}{numbers['period_mujoco_us']:12.1f}"
-            "   (controller + one MuJoCo RK4 step, Python loop)"
-        )
-    for label in ("compile", "cached"):
-        key = f"first_run_{label}_s"
-        if key in numbers:
-            lines.append(
-                f"{'first paper run, ' + label + ' (s)':34s}{numbers[key]:12.2f}"
-                f"{'':22s}  (imports {numbers[key.replace('_s', '_import_s')]:.2f} s)"
-            )
-    if "hydra_compose_ms" in numbers:
-        lines.append(f"{'Hydra compose, one job (ms)':34s}{numbers['hydra_compose_ms']:12.1f}")
-    if "sweep_job_ms" in numbers:
-        lines.append(
-            f"{'serial sweep, per job (ms)':34s}{numbers['sweep_job_ms']:12.1f}"
-            f"   (simulation {numbers['sweep_job_simulation_ms']:.1f}, compose and the rest"
-            f" {numbers['sweep_job_overhead_ms']:.1f} beyond compose, of it"
-            f" {numbers['sweep_job_overhead_beyond_hydra_ms']:.1f} beyond Hydra's second compose)"
-        )
-    if "sweep_wall_s" in numbers:
-        runs = numbers["sweep_runs"]
-        ratio = numbers["sweep_numpy_estimate_s"] / numbers["sweep_wall_s"]
-        lines.append(
-            f"{f'{runs}-run sweep, joblib x2 (s)':34s}{numbers['sweep_wall_s']:12.1f}"
-            f"{numbers['sweep_numpy_estimate_s']:12.1f}{ratio:9.0f}x"
-        )
-        lines.append(
-            "  (numpy column of the sweep: runs x one numpy paper run / 2 cores, estimated)"
-        )
-    if "study_s" in numbers:
-        lines.append(
-            f"{'study (s)':34s}{numbers['study_s']:12.1f}   ({numbers['study_runs']} jobs, "
-            f"{numbers['study_simulations']} simulations, {numbers['study_periods']} periods,"
-            f" {numbers['study_periods_per_s']:.0f} periods/s, efficiency"
-            f" {numbers['study_efficiency']:.2f})"
-        )
-    lines.append("")
-    lines.extend(_target_rows(numbers))
-    return "\n".join(lines)
-
-
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, default=Path("outputs/bench.json"))
-    parser.add_argument("--sweep-runs", type=int, default=100)
+    parser = argparse.ArgumentParser(prog="prr-bench", description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=options.output_file, default=Path("outputs/bench.json"))
+    parser.add_argument("--sweep-runs", type=options.integer(Integer(1, 100_000)), default=100)
     parser.add_argument("--no-sweep", action="store_true")
     parser.add_argument("--no-first-run", action="store_true")
     parser.add_argument(
@@ -512,8 +320,15 @@ def main(argv: list[str] | None = None) -> None:
         "basic launcher running one job at a time with its replicates on every core",
     )
     parser.add_argument(
+        "--sweeper",
+        choices=SWEEPERS,
+        default="prr",
+        help="the sweeper of every sweep timed: prr-run's (prr), or Hydra's basic sweeper with "
+        "Hydra's own launchers and run_job (basic: the before of issue 23)",
+    )
+    parser.add_argument(
         "--study-dir",
-        type=Path,
+        type=options.folder,
         help="with --study: keep the study's sweep here (default: a temporary directory)",
     )
     args = parser.parse_args(argv)
@@ -537,12 +352,19 @@ def main(argv: list[str] | None = None) -> None:
     if not args.no_first_run:
         numbers.update(bench_first_run())
     if not args.no_sweep:
-        numbers.update(bench_job_overhead(numbers["hydra_compose_ms"]))
-        numbers.update(bench_sweep(args.sweep_runs, numbers["paper_run_numpy_ms"]))
+        numbers["sweeper"] = args.sweeper
+        numbers.update(bench_job_overhead(numbers["hydra_compose_ms"], sweeper=args.sweeper))
+        numbers.update(bench_sweep(args.sweep_runs, numbers["paper_run_numpy_ms"], args.sweeper))
+        numbers.update(bench_sweep_1000(sweeper=args.sweeper))
     if args.study:
+        numbers["sweeper"] = args.sweeper
         numbers.update(
             bench_study(
-                numbers["control_period_effects_us"], STUDY, args.study_dir, args.study_launcher
+                numbers["control_period_effects_us"],
+                STUDY,
+                args.study_dir,
+                args.study_launcher,
+                args.sweeper,
             )
         )
     print(report(numbers))

@@ -1,20 +1,26 @@
-"""What a sweep costs beyond its simulations: Hydra's composition, each job's own overhead,
-and the wall time and efficiency of a whole study on this machine's cores.
+"""What a run costs outside the compiled core: a new process, Hydra, a sweep's jobs, a study.
 
-* ``hydra_compose_ms``: one composition of the ``prr-run`` config with a job's overrides
-  through Hydra's compose API (what a launcher does once per job), in this process.
-* ``sweep_job_overhead_ms``: per job of a serial in-process sweep (Hydra's basic launcher),
-  ``(wall(N jobs) - wall(1 job)) / (N - 1)`` (so the process start and the imports cancel),
-  minus the composition and minus the job's simulation time (the compiled loop): what is left
-  is Hydra's second composition of each job (its sweeper composes every job once up front to
-  validate the batch, ``Sweeper.validate_batch_is_legal``), the ``.hydra`` files, logging, our
-  setup, parquet, metrics and callbacks; ``sweep_job_overhead_beyond_hydra_ms`` subtracts that
-  second composition too.
+* ``first_run_*``: the first paper run of a new process, with compilation (empty numba cache)
+  and from the on-disk cache (child processes, since this one has compiled already).
+* ``hydra_compose_ms``: one composition of the ``prr-run`` config through Hydra's compose API
+  (``load_config``), in this process: what Hydra's own launchers paid twice per job.
+* ``sweep_job_*``: per job of a serial in-process value sweep (the basic launcher, 21
+  ``payload.mass`` values), ``(wall(N jobs) - wall(1 job)) / (N - 1)`` (so the process start,
+  the imports and the sweep's one composition cancel), and its simulation (the compiled loop,
+  timed here); ``sweep_job_total_overhead_ms`` is the difference: everything else a job costs
+  (its config, Hydra's job bookkeeping, the ``.hydra`` files, logging, setup, metrics,
+  outputs, callbacks). ``sweep_job_overhead_ms`` and ``sweep_job_overhead_beyond_hydra_ms``
+  subtract one and two ``hydra_compose_ms`` from it, as issue 14 judged it when Hydra composed
+  every job twice (with prr-run's sweeper they go negative: a job is no composition).
+* ``sweep_*``: ``--sweep-runs`` paper variants (payload x control rate) through joblib on 2
+  cores, wall time; ``sweep_1000_*``: a 1,000-job value sweep of the paper run
+  (``controller.K_r``), joblib on 2 cores, its end-of-sweep report included.
 * the study: a ``prr-run --multirun`` grid on every core (the joblib launcher, one job per
   core; or one job at a time with its replicates on numba's threads, ``sim.threads``), its
   simulated control periods (samples x replicates of every run, from ``metrics.json``) per
-  wall second, and that rate over the ideal ``cores / control_period_effects`` (the cores
-  doing nothing but control periods with every effect on).
+  wall second, that rate over the ideal ``cores / control_period_effects`` (the cores doing
+  nothing but control periods with every effect on), and ``study_start_s``: its wall time
+  before the first job starts (the first job's ``.hydra/config.yaml`` is written).
 """
 
 from __future__ import annotations
@@ -30,18 +36,37 @@ from pathlib import Path
 from prr_experiments.bench.timing import best_time
 
 #: The study grid: the held-out robustness grid (conf/experiment/robustness.yaml: 24
-#: conditions x 8 arms x 20 replicates).
+#: conditions x 16 arms x 50 robots).
 STUDY = ["experiment=robustness"]
+#: Joblib on 2 cores, as the targets were set for.
+JOBLIB_2 = ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]
+#: The sweepers prr-bench can time: prr-run's (the default), or Hydra's basic sweeper with
+#: Hydra's own launchers and run_job (the "before" of issue 23, in the same conditions).
+SWEEPERS = ("prr", "basic")
+
+FIRST_RUN = (
+    "import time; t0 = time.perf_counter(); "
+    "from prr_experiments.experiment import load_config, run_experiment; "
+    "t1 = time.perf_counter(); run_experiment(load_config(['output.figures=false'])); "
+    "t2 = time.perf_counter(); print(t1 - t0, t2 - t1)"
+)
 
 
 def _prr_run() -> str:
     return str(Path(sys.executable).parent / "prr-run")
 
 
-def _multirun(overrides: list[str], folder: Path, launcher: list[str]) -> float:
+def _multirun(
+    overrides: list[str], folder: Path, launcher: list[str], sweeper: str = "prr"
+) -> float:
+    """Wall time (s) of ``prr-run --multirun`` with ``sweeper`` (one of :data:`SWEEPERS`)
+    into ``folder``, from a child process."""
+    if sweeper not in SWEEPERS:
+        raise ValueError(f"sweeper = {sweeper!r} is not allowed; allowed: {', '.join(SWEEPERS)}")
     command = [
         _prr_run(),
         "--multirun",
+        f"hydra/sweeper={sweeper}",
         *launcher,
         *overrides,
         "output.figures=false",
@@ -67,6 +92,25 @@ def _simulated_periods(folder: Path) -> tuple[int, int, int, int]:
     return runs, completed, simulations, periods
 
 
+def bench_first_run() -> dict:
+    """First paper run in a new process: empty numba cache, then the on-disk cache."""
+    out = {}
+    with tempfile.TemporaryDirectory() as cache:
+        for label in ("compile", "cached"):
+            environment = dict(os.environ, NUMBA_CACHE_DIR=cache)
+            process = subprocess.run(
+                [sys.executable, "-c", FIRST_RUN],
+                capture_output=True,
+                text=True,
+                env=environment,
+                check=True,
+            )
+            imports, first = (float(value) for value in process.stdout.split()[-2:])
+            out[f"first_run_{label}_s"] = first
+            out[f"first_run_{label}_import_s"] = imports
+    return out
+
+
 def bench_compose(repeat: int = 10) -> dict:
     from prr_experiments.experiment import load_config
 
@@ -79,8 +123,8 @@ def bench_compose(repeat: int = 10) -> dict:
     return {"hydra_compose_ms": min(times) * 1e3}
 
 
-def bench_job_overhead(compose_ms: float, jobs: int = 21) -> dict:
-    """Per-job overhead of a serial sweep of paper runs (module docstring)."""
+def bench_job_overhead(compose_ms: float, jobs: int = 21, sweeper: str = "prr") -> dict:
+    """Per-job cost of a serial value sweep of paper runs, and its parts (module docstring)."""
     from prr_experiments.experiment import build_experiment, load_config
     from prr_experiments.sim.simulate import execute
 
@@ -88,23 +132,58 @@ def bench_job_overhead(compose_ms: float, jobs: int = 21) -> dict:
     # The least of two tries of each: one slow try (another process on the machine) would
     # otherwise move the difference by tens of milliseconds a job.
     with tempfile.TemporaryDirectory() as root:
-        one = min(_multirun(["payload.mass=0"], Path(root, f"one{t}"), []) for t in range(2))
+        one = min(
+            _multirun(["payload.mass=0"], Path(root, f"one{t}"), [], sweeper) for t in range(2)
+        )
         many = min(
-            _multirun([f"payload.mass={masses}"], Path(root, f"many{t}"), []) for t in range(2)
+            _multirun([f"payload.mass={masses}"], Path(root, f"many{t}"), [], sweeper)
+            for t in range(2)
         )
     per_job = (many - one) / (jobs - 1)
     setup = build_experiment(load_config(["output.figures=false"])).setup
     execute(setup)
     simulation = best_time(lambda: execute(setup))
-    overhead = per_job * 1e3 - compose_ms - simulation * 1e3
+    total = per_job * 1e3 - simulation * 1e3
     return {
         "sweep_job_ms": per_job * 1e3,
         "sweep_job_simulation_ms": simulation * 1e3,
-        "sweep_job_overhead_ms": overhead,
-        # Hydra's sweeper composes every job once more before launching any
-        # (Sweeper.validate_batch_is_legal), a second compose per job that is Hydra's own.
-        "sweep_job_overhead_beyond_hydra_ms": overhead - compose_ms,
+        "sweep_job_total_overhead_ms": total,
+        "sweep_job_overhead_ms": total - compose_ms,
+        "sweep_job_overhead_beyond_hydra_ms": total - 2 * compose_ms,
     }
+
+
+def bench_sweep(runs: int, paper_numpy_ms: float, sweeper: str = "prr") -> dict:
+    """``runs`` paper variants via ``prr-run --multirun`` with joblib on 2 cores."""
+    payloads = max(1, runs // 10)
+    rates = runs // payloads
+    masses = ",".join(f"{0.1 * k:g}" for k in range(payloads))
+    control_rates = ",".join(str(10_000 + 100 * k) for k in range(rates))
+    with tempfile.TemporaryDirectory() as folder:
+        sweep = Path(folder, "sweep")
+        grid = [f"payload.mass={masses}", f"sim.control_rate={control_rates}"]
+        wall = _multirun(grid, sweep, JOBLIB_2, sweeper)
+        done = len(list(sweep.glob("*/metrics.json")))
+    return {
+        "sweep_runs": done,
+        "sweep_wall_s": wall,
+        "sweep_per_run_s": wall / max(done, 1),
+        "sweep_numpy_estimate_s": done * paper_numpy_ms / 1e3 / 2,
+    }
+
+
+def bench_sweep_1000(runs: int = 1000, sweeper: str = "prr") -> dict:
+    """A value sweep of ``runs`` paper runs (``controller.K_r`` from 10 in steps of 0.05
+    N s/m) through joblib on 2 cores, with its end-of-sweep report, wall time."""
+    gains = ",".join(f"{10 + 0.05 * k:.2f}" for k in range(runs))
+    with tempfile.TemporaryDirectory() as folder:
+        sweep = Path(folder, "sweep")
+        report = [f"report.out_root={folder}/reports", "report.name=bench"]
+        wall = _multirun([f"controller.K_r={gains}", *report], sweep, JOBLIB_2, sweeper)
+        done = len(list(sweep.glob("*/metrics.json")))
+        if not Path(folder, "reports", "bench", "report.md").is_file():
+            raise RuntimeError(f"the {runs}-run sweep wrote no report")
+    return {"sweep_1000_runs": done, "sweep_1000_s": wall}
 
 
 def bench_study(
@@ -112,6 +191,7 @@ def bench_study(
     overrides: list[str] | None = None,
     keep: Path | None = None,
     launcher: str = "joblib",
+    sweeper: str = "prr",
 ) -> dict:
     """Wall time and efficiency of a study grid on every core; ``keep``: the sweep directory
     to leave the study in (else a temporary one). ``launcher``: ``joblib`` runs one job per
@@ -128,7 +208,9 @@ def bench_study(
     with tempfile.TemporaryDirectory() as root:
         folder = Path(keep).resolve() if keep is not None else Path(root, "study")
         folder.parent.mkdir(parents=True, exist_ok=True)
-        wall = _multirun(overrides, folder, arguments)
+        started = time.time()
+        wall = _multirun(overrides, folder, arguments, sweeper)
+        first_job = min(path.stat().st_ctime for path in folder.glob("*/.hydra/config.yaml"))
         runs, completed, simulations, periods = _simulated_periods(folder)
     ideal = cores / (control_period_effects_us * 1e-6)
     return {
@@ -139,6 +221,7 @@ def bench_study(
         "study_simulations": simulations,
         "study_periods": periods,
         "study_s": wall,
+        "study_start_s": first_job - started,
         "study_periods_per_s": periods / wall,
         "study_efficiency": periods / wall / ideal,
     }

@@ -2,7 +2,9 @@
 composes the config (:func:`hydra_main`), and :func:`run_job` calls
 :func:`prr_experiments.experiment.run_experiment`. Bad input of any kind, in the command line
 or in a config file, exits with status 2 and one line naming the key, the value and what is
-allowed."""
+allowed. Outputs that cannot be written (a folder that is not writable, a full disk) exit
+with status 1 and one line naming the file, leaving no ``metrics.json`` that marks the run
+finished; Ctrl-C exits with status 130, saying how to continue a sweep."""
 
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import math
 import os
 import shutil
 import sys
+import time
 from pathlib import Path
 
 import hydra
@@ -19,7 +22,9 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from prr_experiments.cli.resume import finished_metrics, objective_value
+from prr_experiments.cli.tracking import track_run
 from prr_experiments.config.build import ConfigError
+from prr_experiments.config.groups.tracking import build_tracking
 from prr_experiments.config.schema import register_configs
 from prr_experiments.experiment import ExperimentOutcome, run_experiment
 from prr_experiments.io import write_figure, write_json, write_parquet
@@ -28,24 +33,30 @@ from prr_experiments.overrides import COMPOSITION_ERRORS, check_overrides, expla
 from prr_experiments.published import TABLE_2, TABLE_2_SOURCE
 
 
-def register_slurm_launcher() -> None:
-    """Register ``hydra/launcher=slurm`` (:mod:`hydra_plugins.prr_slurm_launcher`) with Hydra.
+def register_plugins() -> None:
+    """Register prr-run's sweeper (:mod:`hydra_plugins.prr_sweeper`) and ``hydra/launcher=slurm``
+    (:mod:`hydra_plugins.prr_slurm_launcher`) with Hydra.
 
     Hydra finds plugins by walking the ``hydra_plugins`` package's directories, which an
-    editable install (an import hook) does not list; registering by hand works for both. A
-    no-op without the optional extra ``slurm`` (hydra-submitit-launcher).
+    editable install (an import hook) does not list; registering by hand works for both. The
+    SLURM launcher is left out without the optional extra ``slurm`` (hydra-submitit-launcher).
     """
+    from hydra.core.plugins import Plugins
+
+    # The scan first: it executes the plugin modules it finds (Hydra's included) once more.
+    plugins = Plugins.instance()
+    from hydra_plugins.prr_sweeper.sweeper import PrrSweeper
+
+    plugins.register(PrrSweeper)
     try:
         from hydra_plugins.prr_slurm_launcher.prr_slurm_launcher import PrrSlurmLauncher
     except ImportError:
         return
-    from hydra.core.plugins import Plugins
-
-    Plugins.instance().register(PrrSlurmLauncher)
+    plugins.register(PrrSlurmLauncher)
 
 
 register_configs()
-register_slurm_launcher()
+register_plugins()
 
 SUMMARY_ROWS = (
     ("max x error (mm)", "x_err_max_mm"),
@@ -87,7 +98,7 @@ def write_run_outputs(
             )
         else:
             table = result.to_arrow()
-        write_parquet(run_dir / "timeseries.parquet", table)
+        write_parquet(run_dir / "timeseries.parquet", table, dictionary=False)
     figures = cfg.output.figures if cfg.output.figures is not None else not multirun
     if figures and result.time.size > 1:
         import matplotlib.pyplot as plt
@@ -114,13 +125,21 @@ def _remove_failed_run_dir(run_dir: Path) -> None:
         shutil.rmtree(run_dir, ignore_errors=True)
 
 
-def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
-    """One job: run, write outputs, print the summary; return the sweep objective."""
-    finished = run_dir / "metrics.json"
-    metrics = finished_metrics(finished) if multirun and cfg.resume else None
-    if metrics is not None:
-        print(f"prr-run: job {run_dir.name}: finished before ({metrics.get('status')}), skipped")
-        return objective_value(metrics, cfg.objective)
+def _invalid_config(error: ConfigError, run_dir: Path, multirun: bool) -> dict:
+    """A config error: exit status 2 for a single run; a sweep's job records it and ends."""
+    if not multirun:
+        print(f"prr-run: error: {error}", file=sys.stderr)
+        _remove_failed_run_dir(run_dir)
+        sys.exit(2)
+    metrics = {"status": "invalid_config", "reason": str(error)}
+    write_json(run_dir / "metrics.json", metrics)
+    print(f"prr-run: job {run_dir.name}: invalid config: {error}", file=sys.stderr)
+    return metrics
+
+
+def _run_and_write(cfg: DictConfig, run_dir: Path, multirun: bool) -> dict | None:
+    """Run, write outputs, print the summary; return what ``metrics.json`` now holds (None
+    if it could not be written: the job is unfinished)."""
     try:
         if cfg.objective not in objective_names():
             raise ConfigError(
@@ -128,21 +147,30 @@ def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
             )
         outcome = run_experiment(cfg)
     except ConfigError as error:
-        if not multirun:
-            print(f"prr-run: error: {error}", file=sys.stderr)
-            _remove_failed_run_dir(run_dir)
-            sys.exit(2)
-        metrics = {"status": "invalid_config", "reason": str(error)}
-        write_json(run_dir / "metrics.json", metrics)
-        print(f"prr-run: job {run_dir.name}: invalid config: {error}", file=sys.stderr)
-        return math.inf
+        return _invalid_config(error, run_dir, multirun)
     except Exception as error:  # noqa: BLE001 - a sweep must never lose its other runs
+        if isinstance(error.__cause__, KeyboardInterrupt):
+            # Ctrl-C inside a compiled call arrives as a SystemError caused by it: the job was
+            # interrupted, not failed (no metrics.json: resume reruns it).
+            raise error.__cause__ from None
         if not multirun:
             raise
-        write_json(run_dir / "metrics.json", {"status": "failed", "reason": repr(error)})
+        metrics = {"status": "failed", "reason": repr(error)}
+        write_json(run_dir / "metrics.json", metrics)
         print(f"prr-run: job {run_dir.name}: failed: {error!r}", file=sys.stderr)
-        return math.inf
-    write_run_outputs(run_dir, outcome, cfg, multirun)
+        return metrics
+    try:
+        write_run_outputs(run_dir, outcome, cfg, multirun)
+    except OSError as error:
+        if not multirun:
+            raise
+        # No metrics.json: the job is unfinished, and resume=true runs it again.
+        print(
+            f"prr-run: job {run_dir.name}: cannot write {error.filename}: {error.strerror}; "
+            "not finished",
+            file=sys.stderr,
+        )
+        return None
     metrics = outcome.metrics
     label = f"{metrics['controller']} on trajectory {cfg.trajectory.name}, "
     label += f"{cfg.sim.control_rate / 1e3:g} kHz, payload {cfg.payload.mass:g} kg, "
@@ -154,7 +182,29 @@ def run_job(cfg: DictConfig, run_dir: Path, multirun: bool) -> float:
     if not multirun:
         print(summary_table(metrics))
         print(f"outputs: {run_dir}")
-    if status != "completed":
+    return metrics
+
+
+def run_job(cfg: DictConfig, run_dir: Path, multirun: bool, sweep_dir: Path | None = None) -> float:
+    """One job: run, write outputs, print the summary, log it to the tracker
+    (``tracking``; the sweep's parent run is in ``sweep_dir``); return the sweep objective."""
+    finished = run_dir / "metrics.json"
+    metrics = finished_metrics(finished) if multirun and cfg.resume else None
+    if metrics is not None:
+        print(f"prr-run: job {run_dir.name}: finished before ({metrics.get('status')}), skipped")
+        return objective_value(metrics, cfg.objective)
+    started = time.time()
+    try:
+        tracking = build_tracking(cfg.tracking)
+    except ConfigError as error:
+        _invalid_config(error, run_dir, multirun)
+        return math.inf
+    metrics = _run_and_write(cfg, run_dir, multirun)
+    if metrics is None:
+        return math.inf
+    if tracking is not None:
+        track_run(tracking, cfg, run_dir, metrics, started, sweep_dir)
+    if metrics["status"] != "completed":
         return math.inf
     return float(metrics[cfg.objective])
 
@@ -164,12 +214,25 @@ def hydra_main(cfg: DictConfig) -> float:
     """The Hydra task of ``prr-run``: one job of the composed config."""
     hydra_cfg = HydraConfig.get()
     OmegaConf.set_readonly(cfg, True)
-    return run_job(cfg, Path(hydra_cfg.runtime.output_dir), hydra_cfg.mode == RunMode.MULTIRUN)
+    multirun = hydra_cfg.mode == RunMode.MULTIRUN
+    sweep_dir = Path(hydra_cfg.sweep.dir) if multirun else None
+    return run_job(cfg, Path(hydra_cfg.runtime.output_dir), multirun, sweep_dir)
 
 
-def _fail(message: str) -> None:
+#: Exit statuses: bad input; outputs that cannot be written; interrupted (128 + SIGINT).
+EXIT_BAD_INPUT = 2
+EXIT_CANNOT_WRITE = 1
+EXIT_INTERRUPTED = 130
+INTERRUPTED = (
+    "prr-run: interrupted; finished runs are kept (each has its metrics.json, written last). "
+    "A sweep continues with the same command and hydra.sweep.dir=<its directory, printed at "
+    "its start> resume=true"
+)
+
+
+def _fail(message: str, status: int = EXIT_BAD_INPUT) -> None:
     print(f"prr-run: error: {message}", file=sys.stderr)
-    sys.exit(2)
+    sys.exit(status)
 
 
 def main() -> None:
@@ -191,6 +254,13 @@ def main() -> None:
         hydra_main()
     except COMPOSITION_ERRORS as error:
         _fail(explain(error))
+    except OSError as error:
+        if error.filename is None:
+            raise
+        _fail(f"cannot write {error.filename}: {error.strerror}", EXIT_CANNOT_WRITE)
+    except KeyboardInterrupt:
+        print(INTERRUPTED, file=sys.stderr)
+        sys.exit(EXIT_INTERRUPTED)
     finally:
         if previous is None:
             os.environ.pop("HYDRA_FULL_ERROR", None)

@@ -9,9 +9,9 @@ with more trials. The conditions are composed once, as ``prr-run`` composes them
 (``controller=<name>`` plus the given overrides); each trial sets its sampled gains on a copy
 and runs it as :func:`prr_experiments.experiment.run_experiment` does. Trials whose peak motor
 torque exceeds the limit are infeasible (Optuna constraints), failed runs are penalized. The
-gains are sampled within 90 % of the sampled-data stability limit of the conditions' control
-rate (:func:`prr_experiments.tuning.search_spaces.suggest_gains`), so no trial is spent on
-gains that diverge under the zero-order hold. With ``--report``, the
+gains are sampled within 90 % of the sampled-data stability limit of every condition
+(:func:`prr_experiments.tuning.sampled_cap.suggest_gains`), so no trial is spent on gains
+that diverge under the zero-order hold. With ``--report``, the
 best result is recorded in ``<report>/tuned.json`` and shown by ``prr-report``.
 
 With ``--slurm-workers N`` the trials run as N SLURM jobs (workers) that share the study's
@@ -30,12 +30,15 @@ from pathlib import Path
 
 import optuna
 
+from prr_experiments import options
+from prr_experiments.allowed import Integer, Number
 from prr_experiments.cli import tune_conditions
 from prr_experiments.tuning.conditions import ConditionError
 from prr_experiments.tuning.objective import trial_outcome
 from prr_experiments.tuning.record import TUNED_FILE, TunedFileError, read_tuned, write_tuned
 from prr_experiments.tuning.search_spaces import SEARCH_SPACES, edges
 from prr_experiments.tuning.study import (
+    DEFAULT_REFERENCE,
     TuningSpec,
     best_feasible,
     open_study,
@@ -109,6 +112,16 @@ def tune_on_slurm(
     return [job.job_id for job in jobs]
 
 
+#: What each number option allows (refused while the command line is read: ``options``).
+TRIALS = Integer(1, 1_000_000)
+TORQUE_LIMIT = Number(0.0, low_open=True, unit="N*m")
+#: numpy's seeds, which Optuna's samplers take: [0, 2**32).
+SEED = Integer(0, 2**32 - 1)
+SLURM_WORKERS = Integer(0, 10_000)
+SLURM_TIMEOUT_MIN = Integer(1, 525_600)
+SLURM_POLL_S = Number(0.0, 3600.0, low_open=True, unit="s")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """``prr-tune``'s options (the multi-condition ones: :mod:`.tune_conditions`)."""
     # The whole docstring as written (its first sentence spans two lines), less its markup.
@@ -119,33 +132,61 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--controller", required=True, choices=sorted(SEARCH_SPACES))
-    parser.add_argument("--trials", type=int, default=40)
-    parser.add_argument("--storage", default="sqlite:///outputs/tune.db")
+    parser.add_argument("--trials", type=options.integer(TRIALS), default=40)
+    parser.add_argument(
+        "--storage", type=options.sqlite_storage, default="sqlite:///outputs/tune.db"
+    )
     parser.add_argument("--study", default=None, help="study name (default: from the settings)")
     parser.add_argument("--objective", default="position_err_rms_mm")
-    parser.add_argument("--torque-limit", type=float, default=math.inf, help="N*m")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--report", type=Path, default=None, help="report folder for tuned.json")
+    parser.add_argument(
+        "--torque-limit",
+        type=options.number(TORQUE_LIMIT, inf_means="no limit"),
+        default=math.inf,
+        help="N*m",
+    )
+    parser.add_argument("--seed", type=options.integer(SEED), default=0)
+    parser.add_argument(
+        "--report", type=options.folder, default=None, help="report folder for tuned.json"
+    )
     parser.add_argument(
         "--slurm-workers",
-        type=int,
+        type=options.integer(SLURM_WORKERS),
         default=0,
         help="run the trials as this many SLURM jobs sharing --storage (default 0: here)",
     )
     parser.add_argument("--slurm-partition", default=None, help="SLURM partition of the workers")
-    parser.add_argument("--slurm-timeout-min", type=int, default=60, help="per worker")
-    parser.add_argument("--slurm-poll-s", type=float, default=10.0, help="squeue poll period")
+    parser.add_argument(
+        "--slurm-timeout-min",
+        type=options.integer(SLURM_TIMEOUT_MIN),
+        default=60,
+        help="per worker",
+    )
+    parser.add_argument(
+        "--slurm-poll-s",
+        type=options.number(SLURM_POLL_S),
+        default=10.0,
+        help="squeue poll period (s)",
+    )
     parser.add_argument("overrides", nargs="*", help="prr-run overrides, e.g. payload=one_kg")
     tune_conditions.add_arguments(parser)
     return parser
 
 
 def _check(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
-    """Refuse option values that no study can take (exit status 2)."""
-    if args.trials < 1:
-        parser.error(f"--trials = {args.trials} is not allowed: at least 1")
-    if args.slurm_workers < 0:
-        parser.error(f"--slurm-workers = {args.slurm_workers} is not allowed: 0 or more")
+    """Refuse combinations of options that no study can take (exit status 2); each value on
+    its own was checked by its ``type``."""
+    reference = shlex.split(args.reference)
+    given = [("overrides", args.overrides), ("--reference", reference)]
+    given += [("--condition", shlex.split(text)) for text in args.condition or []]
+    for option, overrides in given:
+        for text in overrides:
+            if "=" not in text:
+                parser.error(
+                    f"{option} {text!r} is not allowed: prr-run overrides, each key=value "
+                    "(e.g. payload=one_kg)"
+                )
+    if reference != list(DEFAULT_REFERENCE) and not tune_conditions.wanted(args):
+        parser.error("--reference is not allowed without --experiment or --condition")
     if args.slurm_workers and args.storage.startswith("sqlite:///:memory:"):
         parser.error("--storage = sqlite:///:memory: is not allowed with --slurm-workers")
     if tune_conditions.wanted(args) and args.slurm_workers:
@@ -223,6 +264,13 @@ def main(argv: list[str] | None = None) -> None:
         study = _run(args, spec)
     except ConditionError as error:
         parser.exit(2, f"prr-tune: error: {error}\n")
+    except KeyboardInterrupt:
+        # Optuna has marked the trial that was running as failed; the others are stored.
+        parser.exit(
+            130,
+            f"prr-tune: interrupted; the finished trials are kept in {args.storage}: the same "
+            "command continues the same study\n",
+        )
     best = best_feasible(study)
     if best is None:
         everywhere = "" if spec.one_condition else " on every condition"

@@ -8,7 +8,11 @@ from __future__ import annotations
 import argparse
 import shlex
 
-from prr_experiments.tuning.conditions import override_conditions, preset_conditions
+from prr_experiments.tuning.conditions import (
+    override_conditions,
+    preset_conditions,
+    shipped_presets,
+)
 from prr_experiments.tuning.study import DEFAULT_REFERENCE, OVERRIDE_SETS, TuningSpec
 
 
@@ -23,7 +27,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument(
         "--experiment",
         default=None,
-        help="an experiment preset whose hydra.sweeper.params lists the training conditions",
+        # The shipped presets, named up front: Hydra reads experiment=0 as a number and fails.
+        choices=shipped_presets(),
+        metavar="PRESET",
+        help="an experiment preset whose hydra.sweeper.params lists the training conditions "
+        "(one of %(choices)s)",
     )
     group.add_argument(
         "--condition",

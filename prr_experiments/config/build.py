@@ -18,6 +18,7 @@ from prr_experiments.config.groups.estimator import build_estimator
 from prr_experiments.config.groups.friction import build_friction
 from prr_experiments.config.groups.mismatch import build_mismatch
 from prr_experiments.config.groups.payload import build_payload
+from prr_experiments.config.groups.population import build_population
 from prr_experiments.config.groups.robot import build_robot
 from prr_experiments.config.groups.sim import build_sim
 from prr_experiments.config.groups.trajectory import build_trajectory
@@ -35,6 +36,7 @@ __all__ = [
     "build_friction",
     "build_mismatch",
     "build_payload",
+    "build_population",
     "build_robot",
     "build_sim",
     "build_trajectory",

@@ -18,7 +18,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from prr_experiments.allowed import ALLOWED, Number, Spec
+from prr_experiments.allowed import ALLOWED, Number, Numbers, Spec
 
 #: Metadata keys: when the key applies, and the settings field the key is.
 APPLIES = "prr_applies"
@@ -97,9 +97,10 @@ def setting(
     ``source`` is a dataclass or a factory; its field or keyword gives the default (unless
     ``default`` is given). What the key allows is the field's spec, where a friendly settings
     dataclass declares one (:func:`prr_experiments.allowed.limited`), else ``spec``.
-    ``narrowed`` replaces attributes of a :class:`~prr_experiments.allowed.Number` spec where
-    the config allows less than the settings do (``low_open=True``: zero means "off" there,
-    but the option is the effect).
+    ``narrowed`` replaces attributes of a :class:`~prr_experiments.allowed.Number` spec, or
+    of each entry of a :class:`~prr_experiments.allowed.Numbers` one, where the config allows
+    less than the settings do (``low_open=True``: zero means "off" there, but the option is
+    the effect; ``high``: what is typed stays physical, a drawn value may exceed it).
     """
     if default is _FROM_SOURCE:
         default = defaults_of(source)[name]
@@ -109,15 +110,23 @@ def setting(
             raise TypeError(f"{source.__name__}.{name} says what it allows; do not say it twice")
         spec = field.metadata.get(ALLOWED, spec)
     if narrowed:
-        if not isinstance(spec, Number):
-            raise TypeError(f"{source.__name__}.{name}: only a Number can be narrowed")
-        spec = dataclasses.replace(spec, **narrowed)
+        spec = _narrowed(spec, narrowed, f"{source.__name__}.{name}")
     metadata = {SOURCE: name}
     if spec is not None:
         metadata[ALLOWED] = spec
     if applies is not None:
         metadata[APPLIES] = applies
     return _default_field(default, metadata)
+
+
+def _narrowed(spec: Spec | None, narrowed: dict[str, Any], where: str) -> Spec:
+    """``spec`` with the attributes ``narrowed`` of its number (of each entry, for a list)."""
+    if isinstance(spec, Number):
+        return dataclasses.replace(spec, **narrowed)
+    if isinstance(spec, Numbers):
+        each = dataclasses.replace(spec.each or Number(), **narrowed)
+        return dataclasses.replace(spec, each=each, each_text=f"{spec.text}, each {each.text}")
+    raise TypeError(f"{where}: only a Number or Numbers can be narrowed")
 
 
 def defaults_of(source) -> dict[str, Any]:

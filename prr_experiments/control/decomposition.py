@@ -139,7 +139,7 @@ def _parts_into(
         for r in range(3):
             pose_rate[r] = jac_inv[r, 0] * q_dot[k, 0] + jac_inv[r, 1] * q_dot[k, 1]
             pose_rate[r] += jac_inv[r, 2] * q_dot[k, 2]
-        state_terms_into(geometry, pose, pose_rate, measured)
+        state_terms_into(geometry, pose, pose_rate, measured, True)
         jac_rate = measured.jacobian_rate
         for leg in range(3):
             along = 0.0  # J_P(X_hat) X_d_dot

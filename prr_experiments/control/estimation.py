@@ -126,9 +126,11 @@ def prediction_regressor_into(params, period, first_sample, estimate, work, term
             mat_vec(terms.jacobian, pose_rate), params.coulomb_velocity, friction
         )
     if first_sample:
-        estimate.previous_momentum[:, :] = momentum
-        estimate.previous_coriolis[:, :] = coriolis
-        estimate.previous_friction[:, :] = friction
+        for r in range(3):
+            for c in range(momentum.shape[1]):
+                estimate.previous_momentum[r, c] = momentum[r, c]
+                estimate.previous_coriolis[r, c] = coriolis[r, c]
+                estimate.previous_friction[r, c] = friction[r, c]
     filter_regressor(estimate.filtered_momentum, estimate.previous_momentum, momentum, alpha)
     filter_regressor(estimate.filtered_coriolis, estimate.previous_coriolis, coriolis, alpha)
     filter_regressor(estimate.filtered_friction, estimate.previous_friction, friction, alpha)

@@ -28,7 +28,7 @@ def _regressor_square_sums(geometry, references, count, coulomb_velocity):
     for k in range(references.shape[0]):
         pose = references[k, 0:3]
         rate = references[k, 3:6]
-        status, _, _ = state_terms_into(geometry, pose, rate, terms)
+        status, _, _ = state_terms_into(geometry, pose, rate, terms, True)
         if status != 0:
             continue
         jac = terms.jacobian

@@ -1,6 +1,8 @@
-"""Diagonal gains, checked, and the printed A-S feedback written as ``e_dot`` and ``e`` gains.
+"""Diagonal gains, checked, the printed A-S feedback written as ``e_dot`` and ``e`` gains, and
+the diagonal partner's rule (SPEC 15).
 
-Every gain of this project is a diagonal matrix, given as a scalar or one value per leg.
+Every gain of this project is a diagonal matrix, given as a scalar or one value per leg (the
+synchronization family's coupling weights and task-space gains: one number).
 :func:`printed_feedback_gains` is the one place the expansion of the printed A-S law
 (SPEC 14, "Gain matching") is written; the matched plain adaptive controller, the feedback
 decomposition, the sampled-data limit and the applied-gain metrics all take it from here.
@@ -35,6 +37,22 @@ def per_leg(name: str, value, positive: bool = True) -> np.ndarray:
             f"{name} = {np.asarray(value).tolist()} is not allowed: each entry finite and {allowed}"
         )
     return array
+
+
+def scalar_gain(name: str, value, unit: str) -> float:
+    """A gain that is one number (a weight shared by the legs, or a task-space gain), checked.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not one finite number ``>= 0``; the message names ``unit``.
+    """
+    number = np.asarray(value, dtype=float)
+    if number.ndim != 0 or not np.isfinite(number) or number < 0.0:
+        raise ValueError(
+            f"{name} = {np.asarray(value).tolist()} is not allowed: one finite number >= 0 ({unit})"
+        )
+    return float(number)
 
 
 class FeedbackGains(NamedTuple):
@@ -99,3 +117,26 @@ def matched_adaptive_gains(K_r, K_e, Gamma, Lambda, K_C) -> dict[str, np.ndarray
     K_C = per_leg("K_C", K_C)
     matched_K_r = printed_feedback_gains(K_r, K_e, Gamma, Lambda, K_C).velocity
     return {"K_r": matched_K_r, "K_e": K_e, "Lambda": K_r * Lambda / matched_K_r}
+
+
+def leg_laplacian() -> np.ndarray:
+    """The Laplacian ``L`` of the three legs' coupling graph, equal weights (Sun 2003), (3, 3).
+
+    Each leg is coupled to the two others (the ring of three legs is the complete graph), so
+    ``(L e)_i = 2 e_i - e_{i+1} - e_{i-1} = eps_i - eps_{i-1}`` with ``eps_i = e_i - e_{i+1}``
+    (indices mod 3). ``L (1, 1, 1) = 0``: equal leg errors are not a synchronization error.
+    """
+    return 3.0 * np.eye(3) - np.ones((3, 3))
+
+
+def diagonal_part(gain: np.ndarray) -> np.ndarray:
+    """The diagonal partner's gain: ``diag(G)`` of a joint-space feedback gain ``G`` (3, 3).
+
+    A law's feedback on the leg errors is ``-G_p e - G_v e_dot - G_i integral(e)``; its
+    diagonal partner keeps each leg's own gain (the diagonal) and drops what couples the
+    legs (SPEC 15). ``G - diagonal_part(G)`` is the inter-leg part.
+    """
+    gain = np.asarray(gain, dtype=float)
+    if gain.shape != (3, 3):
+        raise ValueError(f"a joint-space gain is (3, 3), not {gain.shape}")
+    return np.diag(np.diag(gain))

@@ -15,6 +15,7 @@ import numpy as np
 
 from prr_experiments.allowed import SEED, Number, Numbers, OneOf, check_fields, limited
 from prr_experiments.robot import PARAMETER_NAMES, PRRRobot, RobotGeometry
+from prr_experiments.robot.geometry import rotated_guides
 
 MISMATCH_KINDS = ("none", "parameters", "calibration")
 
@@ -113,22 +114,14 @@ def controller_model(
         return robot, robot.theta * np.asarray(error.factors)
     if error.kind == "calibration":
         geometry = robot.geometry
-        angles = np.asarray(error.guide_angle_offsets)
-        cos, sin = np.cos(angles), np.sin(angles)
-        directions = geometry.guide_directions
-        rotated = np.column_stack(
-            [
-                cos * directions[:, 0] - sin * directions[:, 1],
-                sin * directions[:, 0] + cos * directions[:, 1],
-            ]
-        )
         model_geometry = RobotGeometry(
             geometry.guide_points,
-            rotated,
+            rotated_guides(geometry.guide_directions, error.guide_angle_offsets),
             geometry.platform_joints + np.asarray(error.platform_joint_errors),
             geometry.link_length + error.link_length_error,
             geometry.branches,
             geometry.stroke_limits,
+            geometry.link_length_errors,
         )
         model = replace(robot, geometry=model_geometry)
         return model, model.theta

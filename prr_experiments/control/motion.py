@@ -61,10 +61,11 @@ def estimate_pose(params, pose_estimate, q, q_dot, measured, jac):
     )
     if fk_status != STATUS_OK:
         return ControlStatus.FK_FAILED, np.zeros(3)
-    pose_estimate[:] = pose
+    for k in range(3):
+        pose_estimate[k] = pose[k]
     jac_inv = np.empty((3, 3))
     if jacobian_into(params.geometry, pose, q, jac) == 0.0 or inverse3_into(jac, jac_inv) == 0.0:
         return ControlStatus.SINGULAR, np.zeros(3)
     pose_rate = mat_vec(jac_inv, q_dot)
-    state_terms_into(params.geometry, pose, pose_rate, measured)
+    state_terms_into(params.geometry, pose, pose_rate, measured, True)
     return ControlStatus.OK, pose_rate

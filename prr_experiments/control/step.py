@@ -113,8 +113,10 @@ def _controller_step(params, state, reference, q, q_dot, signals):
                 signals.sliding_variable,
                 state.applied_force,
             )
-            signals.prediction_error[:] = prediction_error
-        state.applied_force[:] = signals.force
+            for leg in range(3):
+                signals.prediction_error[leg] = prediction_error[leg]
+        for leg in range(3):
+            state.applied_force[leg] = signals.force[leg]
         state.samples[0] += 1
         return ControlStatus.OK
 

@@ -12,6 +12,7 @@ import pandas as pd
 
 from prr_experiments.reports.columns import (
     CONTROLLER_COLUMN,
+    FAMILY_METRICS,
     HEADLINE,
     MAGNITUDES,
     completed,
@@ -104,11 +105,11 @@ def controller_medians(frame: pd.DataFrame) -> pd.DataFrame:
     """Medians over the completed runs, one row per controller (one row if none is named).
 
     Columns: the controller, :data:`HEADLINE`, the magnitudes :data:`MAGNITUDES` of the signed
-    maxima, ``torque_max_Nm``.
+    maxima, ``torque_max_Nm``, and those of :data:`.columns.FAMILY_METRICS` the runs recorded.
     """
     done = completed(frame)
     magnitudes = done.assign(**{label: done[key].abs() for label, key in MAGNITUDES.items()})
-    shown = [HEADLINE, *MAGNITUDES, "torque_max_Nm"]
+    shown = [HEADLINE, *MAGNITUDES, "torque_max_Nm", *(m for m in FAMILY_METRICS if m in done)]
     if CONTROLLER_COLUMN in done:
         # A-S at Gamma = 0 is plain adaptive control: shown as such, not among the A-S runs.
         zero_gamma = plain_adaptive(done) & (done[CONTROLLER_COLUMN] == "as")

@@ -27,6 +27,9 @@ BENEFIT_METRICS = (
 MAX_RATIOS = ("ratio x max", "ratio y max", "ratio phi max")
 #: The error a run is summarised by.
 HEADLINE = "position_err_rms_mm"
+#: The synchronization family's metrics (issue 24), in the per-controller table when the runs
+#: recorded them (older runs did not).
+FAMILY_METRICS = ("contour_err_rms_mm", "leg_sync_err_rms_mm", "coupling_share")
 #: Columns of the per-controller table: magnitudes of the signed maxima.
 MAGNITUDES = {
     "abs x max (mm)": "x_err_max_mm",

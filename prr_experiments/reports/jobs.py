@@ -37,7 +37,8 @@ def job_dirs(sweep_dir: Path) -> list[Path]:
     """
     sweep_dir = Path(sweep_dir)
     if not sweep_dir.is_dir():
-        raise SweepDirError(f"sweep directory {sweep_dir} does not exist")
+        why = "is a file, not a directory" if sweep_dir.exists() else "does not exist"
+        raise SweepDirError(f"sweep directory {sweep_dir} {why}")
     try:
         children = sorted(sweep_dir.iterdir())
     except OSError as error:

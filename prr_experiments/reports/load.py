@@ -154,8 +154,14 @@ def _yaml_problem(error: yaml.YAMLError) -> str:
 
 
 def _read_yaml(run_dir: Path, name: Path):
+    text = _read_text(run_dir, name)
     try:
-        return yaml.safe_load(_read_text(run_dir, name))
+        # libyaml's parser (ten times PyYAML's on a job's config); PyYAML's own words an error.
+        return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    except yaml.YAMLError:
+        pass
+    try:
+        return yaml.safe_load(text)
     except yaml.YAMLError as error:
         raise BrokenJob(f"{name} is not valid YAML: {_yaml_problem(error)}") from error
 

@@ -23,12 +23,22 @@ import pandas as pd
 from markdown_it import MarkdownIt
 from mdit_py_plugins.footnote import footnote_plugin
 
-from prr_experiments.io import write_atomic
+from prr_experiments.io import write_atomic, write_parquet
 
 BULLET = "- "
 #: The pages of every report folder: the Markdown and the HTML page made from it.
 MARKDOWN_PAGE = "report.md"
 HTML_PAGE = "report.html"
+
+#: The width a figure is shown at on the page (CSS px; the page's text column is about this
+#: wide, and ``img { max-width: 100% }`` shrinks a wider image to it), and the width a figure is
+#: drawn at so that a label of :data:`FIGURE_FONT_PT` is at least 9 pt there
+#: (:func:`displayed_points`).
+PAGE_WIDTH_PX = 800
+PAGE_WIDTH_IN = 8.0
+FIGURE_FONT_PT = 9.5
+#: CSS pixels per point (96 px to the inch, 72 pt to the inch).
+CSS_PX_PER_PT = 96 / 72
 
 #: Media types of the files a report can embed, by suffix.
 MEDIA_TYPES = {".png": "image/png", ".gif": "image/gif", ".svg": "image/svg+xml"}
@@ -96,6 +106,14 @@ class Section:
 
     heading: str | None
     blocks: list[Block] = field(default_factory=list)
+
+
+def displayed_points(font_pt: float, image_width_px: int, dpi: float) -> float:
+    """The size (CSS pt) at which a label of ``font_pt`` in an image ``image_width_px`` wide,
+    drawn at ``dpi``, shows on the page: the page shrinks an image wider than
+    :data:`PAGE_WIDTH_PX` to that width and never enlarges a narrower one."""
+    shown_px = font_pt / 72 * dpi * min(1.0, PAGE_WIDTH_PX / image_width_px)
+    return shown_px / CSS_PX_PER_PT
 
 
 def format_value(value) -> str:
@@ -290,3 +308,20 @@ def write_pages(folder: Path, markdown: str) -> tuple[Path, Path]:
         write_atomic(folder / MARKDOWN_PAGE, lambda path: path.write_text(markdown, "utf-8")),
         write_atomic(folder / HTML_PAGE, lambda path: path.write_text(page, "utf-8")),
     )
+
+
+def write_ratio_tables(folder: Path, ratios: pd.DataFrame, condition: str) -> Path:
+    """Create the report ``folder`` and write its ratio tables into it, each atomically:
+    ``ratios.csv`` and ``ratios.parquet`` (the ``condition`` column as text, as a mixed-type
+    column cannot be stored otherwise).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    write_atomic(folder / "ratios.csv", lambda tmp: ratios.to_csv(tmp, index=False))
+    write_parquet(folder / "ratios.parquet", ratios.astype({condition: str}))
+    return folder

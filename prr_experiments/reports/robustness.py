@@ -2,11 +2,14 @@
 
 ``prr-report <study sweep> --name robustness [--train <training sweep>]`` writes
 ``<out_root>/<name>/``: ``report.md`` and the self-contained ``report.html``, ``ratios.csv``
-and ``ratios.parquet`` (every per-condition statistic of every comparison and metric), the
-forest plots and one condition's legs over time. Reading the study is
-:mod:`.robustness_load`'s, its numbers :mod:`.robustness_analysis`'s, its sentences
-:mod:`.robustness_findings`' and its figures :mod:`.robustness_figures`'; this module puts them
-in order and writes them.
+and ``ratios.parquet`` (every per-condition statistic of every comparison and metric),
+``overall.csv`` (every comparison's answer over all conditions and robots),
+``replicates.parquet`` (every replicate: its job, robot and metrics), the heatmap, the
+forest plots and one condition's legs over time. The answer comes first (a paragraph, then the
+heatmap), the tables after. Reading the study is :mod:`.robustness_load`'s, its numbers
+:mod:`.robustness_analysis`'s, its opening paragraph :mod:`.robustness_answer`'s, its other
+sentences :mod:`.robustness_findings`' and its figures :mod:`.robustness_figures`'; this module
+puts them in order and writes them.
 """
 
 from __future__ import annotations
@@ -15,24 +18,35 @@ from pathlib import Path
 
 import pandas as pd
 
-from prr_experiments.io import write_atomic, write_parquet
+from prr_experiments.io import write_atomic
 from prr_experiments.reports import robustness_findings as text
-from prr_experiments.reports.render import Section, render_markdown, write_pages
+from prr_experiments.reports.render import Section, render_markdown, write_pages, write_ratio_tables
 from prr_experiments.reports.robustness_analysis import (
+    OVERALL_METRICS,
     ComparisonResult,
     compare_all,
     conditions_table,
     failed_runs,
+    overall_table,
     pooled,
+    ranking,
     ratios_table,
     run_index,
     surviving_table,
 )
-from prr_experiments.reports.robustness_figures import forest_figure, leg_error_figure
+from prr_experiments.reports.robustness_answer import answer, overall_cells
+from prr_experiments.reports.robustness_figures import (
+    forest_figure,
+    heatmap_figure,
+    leg_error_figure,
+    overall_forest,
+)
 from prr_experiments.reports.robustness_load import (
+    ARM,
     CONDITION,
     HEADLINE,
     METRICS,
+    SPLIT,
     SYNC_METRIC,
     Comparison,
     Study,
@@ -47,13 +61,31 @@ TELLING_CONDITION = "circle_step_leg2"
 Results = dict[Comparison, ComparisonResult]
 
 
+def _answer_sections(results: Results, order: list[str], report_dir: Path) -> list[Section]:
+    """The answer, the heatmap, and the overall tables the answer's numbers come from."""
+    overall = [
+        overall_cells(overall_table(results, metric))
+        for metric in OVERALL_METRICS
+        if any(metric in result.overall for result in results.values())
+    ]
+    best = overall_cells(ranking(results))
+    return [
+        Section("Answer", [answer(results), heatmap_figure(results, order, report_dir)]),
+        Section(
+            "Overall: every comparison over all conditions and robots",
+            [text.OVERALL, *overall, *([text.RANKING, best] if len(best) else [])],
+        ),
+    ]
+
+
 def _forest_section(results: Results, order: list[str], report_dir: Path) -> Section:
     blocks = [
+        overall_forest(results, report_dir),
         forest_figure(results, HEADLINE, order, report_dir, "forest.png"),
         pooled(results),
         forest_figure(results, SYNC_METRIC, order, report_dir, "forest-sync.png"),
     ]
-    return Section("Forest plot", [block for block in blocks if block is not None])
+    return Section("Forest plots", [text.FOREST, *(block for block in blocks if block is not None)])
 
 
 def _per_condition_sections(study: Study, results: Results) -> list[Section]:
@@ -73,7 +105,7 @@ def _per_condition_sections(study: Study, results: Results) -> list[Section]:
 def _legs_section(study: Study, results: Results, report_dir: Path, condition: str):
     """The legs of the first A-S arm and its partners over time in ``condition``; None when
     the condition kept no time series."""
-    first = next(iter(results))
+    first = next((c for c in results if c.a.startswith("as_")), next(iter(results)))
     arms = [c.b for c in results if c.a == first.a] + [first.a]
     figure = leg_error_figure(study.runs, condition, arms, report_dir)
     if figure is None:
@@ -84,9 +116,12 @@ def _legs_section(study: Study, results: Results, report_dir: Path, condition: s
 def _training_section(train: Study, results: Results) -> Section:
     train_results = compare_all(train)
     both = pd.concat(
-        [pooled(train_results).assign(split="train"), pooled(results).assign(split="held out")],
+        [
+            overall_cells(overall_table(train_results)).assign(split="train"),
+            overall_cells(overall_table(results)).assign(split="held out"),
+        ],
         ignore_index=True,
-    )
+    ).sort_values("comparison", kind="stable")
     return Section(
         "Training vs held-out conditions",
         [
@@ -122,13 +157,15 @@ def build_sections(
     Returns
     -------
     list of Section
-        Lead, main finding, forest plots, per-condition tables, gain matching, one condition in
-        time, training vs held out, conditions, failures, where every number comes from.
+        Lead, the answer and the heatmap, the overall tables, main finding per comparison,
+        forest plots, per-condition tables, gain matching, one condition in time, training vs
+        held out, conditions, failures, where every number comes from.
     """
     label = f"{METRICS[0][1]} ({METRICS[0][2]})"
     sections = [
         Section(None, [text.lead(study)]),
-        Section("Main finding", text.main_finding(results, label)),
+        *_answer_sections(results, study.conditions, report_dir),
+        Section("Per comparison", text.main_finding(results, label)),
         _forest_section(results, study.conditions, report_dir),
         *_per_condition_sections(study, results),
     ]
@@ -152,6 +189,23 @@ def build_sections(
     ]
 
 
+#: Every replicate of the study, one row each (:func:`replicate_table`), beside the report.
+REPLICATE_TABLE = "replicates.parquet"
+#: The per-replicate columns kept in it besides the metrics and the robot's draw.
+REPLICATE_KEYS = ("job", CONDITION, ARM, SPLIT, "replicate", "status", "reason")
+
+
+def replicate_table(study: Study) -> pd.DataFrame:
+    """One row per (condition, arm, replicate): its job, labels, seeds, the robot's draw
+    (``robot_*``) and the study's metrics, so that any robot reruns alone
+    (``sim.first_replicate=<replicate> sim.replicates=1`` with the job's overrides)."""
+    rows = study.rows
+    keep = [c for c in REPLICATE_KEYS if c in rows]
+    keep += [c for c in rows if c.endswith("_seed") or c.startswith("robot_")]
+    keep += [name for name, _, _ in METRICS if name in rows]
+    return rows[keep].reset_index(drop=True)
+
+
 def write_study_report(
     study: Study,
     report_dir: Path,
@@ -168,11 +222,11 @@ def write_study_report(
     results = compare_all(study)
     if not results:
         raise StudyError(f"{study.sweep_dir}: no A-S arm with a partner among {study.arms}")
-    report_dir = Path(report_dir)
-    report_dir.mkdir(parents=True, exist_ok=True)
-    ratios = ratios_table(results)
-    write_atomic(report_dir / "ratios.csv", lambda tmp: ratios.to_csv(tmp, index=False))
-    write_parquet(report_dir / "ratios.parquet", ratios.astype({CONDITION: str}))
+    report_dir = write_ratio_tables(report_dir, ratios_table(results), CONDITION)
+    overall = pd.concat([overall_table(results, m) for m in OVERALL_METRICS], ignore_index=True)
+    write_atomic(report_dir / "overall.csv", lambda tmp: overall.to_csv(tmp, index=False))
+    rows = replicate_table(study)
+    write_atomic(report_dir / REPLICATE_TABLE, lambda tmp: rows.to_parquet(tmp, index=False))
     sections = build_sections(study, results, report_dir, train, telling_condition)
     write_pages(report_dir, render_markdown(f"Robustness study: {report_dir.name}", sections))
     return report_dir

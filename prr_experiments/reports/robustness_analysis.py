@@ -1,11 +1,11 @@
 """The numbers of a robustness report: per comparison and condition, the paired-ratio statistics
-of every metric (:mod:`.statistics`), their tally over the conditions, the share of A-S's
-benefit that survives gain matching, and the tables of conditions, failures and job
-directories.
+of every metric (:mod:`.statistics`), their tally over the conditions, each comparison's overall
+answer over all conditions and robots (:mod:`.population`), the share of A-S's benefit that
+survives gain matching, and the tables of conditions, failures and job directories.
 
-Replicates are paired by condition and seed (:func:`.pairing.pair_replicates`); a difference is
-called only where the interval of the median ratio excludes 1. Pure pandas: no files, no
-figures, no sentences.
+Replicates (robots) are paired by condition and replicate (:func:`.pairing.pair_replicates`); a
+difference is called only where the interval excludes 1. Pure pandas: no files, no figures, no
+sentences.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from prr_experiments.reports.pairing import REPLICATE, pair_replicates, paired_ratio
+from prr_experiments.reports.population import OverallStatistics, overall_statistics
 from prr_experiments.reports.robustness_load import (
     ARM,
     CONDITION,
@@ -23,8 +24,10 @@ from prr_experiments.reports.robustness_load import (
     HEADLINE,
     METRICS,
     SPLIT,
+    SYNC_METRIC,
     Comparison,
     Study,
+    baseline_comparisons,
     comparisons,
 )
 from prr_experiments.reports.statistics import (
@@ -46,22 +49,43 @@ class ComparisonResult:
         The completed pairs (:attr:`.pairing.PairedReplicates.pairs`).
     excluded : pandas.DataFrame
         The pairs left out because one side did not complete, with the reason.
+    overall : dict of str to OverallStatistics
+        Per metric of :data:`OVERALL_METRICS` recorded, the answer over all conditions and
+        robots (:func:`.population.overall_statistics`).
     """
 
     summaries: dict[str, pd.DataFrame]
     pairs: pd.DataFrame
     excluded: pd.DataFrame
+    overall: dict[str, OverallStatistics]
+
+
+#: The metrics of each comparison's overall answer: the headline and the synchronization error.
+OVERALL_METRICS = (HEADLINE, SYNC_METRIC)
+
+
+def log_ratios(pairs: pd.DataFrame, metric: str) -> list[np.ndarray]:
+    """Per condition of ``pairs`` (in order of first appearance), ``log(|a| / |b|)`` of its
+    pairs (NaN where the ratio is undefined)."""
+    with np.errstate(divide="ignore"):
+        return [
+            np.log(paired_ratio(group[f"{metric}_a"], group[f"{metric}_b"]))
+            for _, group in pairs.groupby(CONDITION, sort=False)
+        ]
 
 
 def compare(rows: pd.DataFrame, comparison: Comparison, metrics=METRICS) -> ComparisonResult:
     """Per-condition ratio summaries of ``comparison`` for each metric of ``metrics`` that the
-    replicate ``rows`` have."""
+    replicate ``rows`` have, and its overall answer for those of :data:`OVERALL_METRICS`."""
     names = [m for m, _, _ in metrics if m in rows]
     paired = pair_replicates(
         rows, rows[ARM] == comparison.a, rows[ARM] == comparison.b, [CONDITION], names
     )
     summaries = {m: ratio_summary(paired.pairs, m, [CONDITION]) for m in names}
-    return ComparisonResult(summaries, paired.pairs, paired.excluded)
+    overall = {
+        m: overall_statistics(log_ratios(paired.pairs, m)) for m in OVERALL_METRICS if m in names
+    }
+    return ComparisonResult(summaries, paired.pairs, paired.excluded, overall)
 
 
 def compare_all(study: Study) -> dict[Comparison, ComparisonResult]:
@@ -124,8 +148,8 @@ def pooled(results: dict[Comparison, ComparisonResult]) -> pd.DataFrame:
                 "comparison": comparison.label,
                 "partner": comparison.partner,
                 "conditions": counts.conditions,
-                "A-S better": counts.better,
-                "A-S worse": counts.worse,
+                "first better": counts.better,
+                "first worse": counts.worse,
                 "no difference": counts.same,
                 "median ratio": counts.median,
                 "lowest": counts.low,
@@ -133,6 +157,53 @@ def pooled(results: dict[Comparison, ComparisonResult]) -> pd.DataFrame:
             }
         )
     return pd.DataFrame(rows)
+
+
+def overall_table(
+    results: dict[Comparison, ComparisonResult], metric: str = HEADLINE
+) -> pd.DataFrame:
+    """Per comparison with ``metric``: its question, the conditions and pairs, the typical
+    ratio ``exp(IQM)`` and ``P(first better)`` with their 95 % two-level intervals, and whether
+    the ratio's interval excludes 1 (``overall.csv``)."""
+    rows = [
+        {
+            "question": comparison.question,
+            "comparison": comparison.label,
+            "metric": metric,
+            **{name: getattr(stats, name) for name in OVERALL_FIELDS},
+            "differs": stats.differs,
+        }
+        for comparison, result in results.items()
+        if (stats := result.overall.get(metric)) is not None
+    ]
+    return pd.DataFrame(
+        rows, columns=["question", "comparison", "metric", *OVERALL_FIELDS, "differs"]
+    )
+
+
+#: The fields of :class:`.population.OverallStatistics` in :func:`overall_table`.
+OVERALL_FIELDS = (
+    "conditions",
+    "pairs",
+    "typical_ratio",
+    "low",
+    "high",
+    "p_improvement",
+    "p_low",
+    "p_high",
+)
+
+
+def ranking(results: dict[Comparison, ComparisonResult], metric: str = HEADLINE) -> pd.DataFrame:
+    """ "Which tuned arm is best overall": :func:`overall_table` of every tuned arm against tuned
+    PD (:func:`.robustness_load.baseline_comparisons`), lowest typical ratio first, with the
+    arm's name (``arm``) and its rank."""
+    chosen = {c: results[c] for c in baseline_comparisons(list(results))}
+    table = overall_table(chosen, metric)
+    table.insert(0, "arm", [label.split(" / ")[0] for label in table["comparison"]])
+    table = table.sort_values("typical_ratio", kind="stable", ignore_index=True)
+    table.insert(0, "rank", range(1, len(table) + 1))
+    return table
 
 
 def ratios_table(results: dict[Comparison, ComparisonResult]) -> pd.DataFrame:

@@ -14,10 +14,27 @@ from prr_experiments.reports.robustness_analysis import ComparisonResult, tally
 from prr_experiments.reports.robustness_load import CONDITION, HEADLINE, Comparison, Study
 from prr_experiments.reports.wording import percent_change, with_interval
 
+#: What the overall tables show.
+OVERALL = (
+    "Each comparison's answer over all robots of all held-out conditions: the typical paired "
+    "ratio exp(IQM of log ratio) and the probability that the first arm is better in a pair "
+    "(ties half), each with its 95 % stratified two-level bootstrap interval (conditions "
+    "resampled, then robots within each: it bounds which robots and which conditions were "
+    "drawn). Per-condition numbers are in the tables below and in `ratios.csv`; these in "
+    "`overall.csv`."
+)
+RANKING = (
+    "Which tuned arm is best overall: every tuned arm against tuned PD, the common baseline, "
+    "lowest typical ratio first. Arms whose intervals overlap are not distinguishable."
+)
+FOREST = (
+    "The overall answers first, then per condition the laws against their diagonal partners: "
+    "the median paired ratio over robots with its 95 % bootstrap interval."
+)
 #: What the per-condition tables show.
 PER_CONDITION = (
-    "Median paired ratio A-S / partner of `{metric}` with its 95 % bootstrap interval (* where "
-    "it excludes 1), and the probability that A-S is better in a pair."
+    "Median paired ratio first / second arm of `{metric}` with its 95 % bootstrap interval over "
+    "robots (* where it excludes 1), and the probability that the first is better in a pair."
 )
 SURVIVING = (
     "The share of A-S's benefit over plain adaptive that survives against plain adaptive with "
@@ -43,9 +60,10 @@ def lead(study: Study) -> str:
     return (
         f"Made from `{study.sweep_dir}` ({len(study.runs)} runs, {rows.shape[0]} simulations of "
         f"which {completed} completed; arms {', '.join(study.arms)}; {len(study.conditions)} "
-        "conditions). Ratios are A-S over its partner, paired by condition and replicate seed: "
-        "below 1 A-S is better. A difference is called only where the 95 % bootstrap interval "
-        "of the median ratio excludes 1 (marked *)."
+        "conditions). Ratios are the first arm over the second, paired by condition and "
+        "replicate (one robot per replicate, the same for every arm): below 1 the first is "
+        "better. A difference is called only where the 95 % bootstrap interval excludes 1 "
+        "(marked *)."
     )
 
 
@@ -67,7 +85,7 @@ def main_finding(results: dict[Comparison, ComparisonResult], metric_label: str)
             continue
         lines.append(
             f"- **{comparison.a} vs {comparison.partner} ({comparison.b})**, {metric_label}: "
-            f"A-S is better in {counts.better}, worse in {counts.worse} and not "
+            f"{comparison.a} is better in {counts.better}, worse in {counts.worse} and not "
             f"distinguishable in {counts.same} of {counts.conditions} held-out conditions "
             f"(95 % bootstrap interval of the median paired ratio excluding 1 or not). The "
             f"median over conditions of the per-condition median change is "
@@ -90,7 +108,7 @@ def condition_table(
     results: dict[Comparison, ComparisonResult], metric: str, order: list[str]
 ) -> pd.DataFrame:
     """One row per condition of ``order``; per comparison its ratio [95 % interval] (``*``: the
-    interval excludes 1) and the probability that A-S is better in a pair."""
+    interval excludes 1) and the probability that the first arm is better in a pair."""
     table = pd.DataFrame({"condition": order})
     for comparison, result in results.items():
         summary = result.summaries[metric].set_index(CONDITION)
@@ -104,7 +122,7 @@ def condition_table(
                 cells.append("-")
                 chances.append(np.nan)
         table[comparison.label] = cells
-        table[f"P(A-S better), {comparison.label}"] = chances
+        table[f"P(first better), {comparison.label}"] = chances
     return table
 
 

@@ -266,7 +266,10 @@ def ratio_statistics(a: np.ndarray, b: np.ndarray) -> RatioStatistics:
         return _undefined(n, "one pair: no interval", ratios)
     if np.all(ratios == ratios[0]):
         return _undefined(n, f"all {n} ratios equal {ratios[0]:.6g}: no spread to resample", ratios)
-    low, high = bootstrap_interval(median_ratio, (a, b))
+    # The ratios as one sample: the same resampled indices as resampling (a, b) together (one
+    # seed, one draw of n indices per resample), so the same interval, without dividing again
+    # in every resample.
+    low, high = bootstrap_interval(np.median, (ratios,))
     return RatioStatistics(
         n,
         float(np.median(ratios)),

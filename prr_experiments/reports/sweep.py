@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from prr_experiments.io import write_atomic, write_parquet
+from prr_experiments.io import folder_lock, write_atomic, write_parquet
 from prr_experiments.reports.analysis import (
     controller_medians,
     matched_summary,
@@ -29,11 +29,14 @@ from prr_experiments.reports.analysis import (
 from prr_experiments.reports.columns import (
     CONTROLLER_COLUMN,
     CONTROLLER_PREFIX,
+    FAMILY_METRICS,
     completed,
     condition_variables,
     config_key,
     swept_variables,
 )
+from prr_experiments.reports.family import write_family_report
+from prr_experiments.reports.family_analysis import family_of, is_family
 from prr_experiments.reports.figures import plot_against
 from prr_experiments.reports.findings import (
     benefit_sentences,
@@ -180,7 +183,8 @@ def build_sections(
         sections.append(
             Section(
                 "Each controller",
-                ["Medians over all completed runs.", controller_medians(frame)],
+                ["Medians over all completed runs.", controller_medians(frame)]
+                + _not_recorded(completed(frame)),
             )
         )
     if tuned is not None:
@@ -189,6 +193,14 @@ def build_sections(
     if sweep.broken:
         sections.append(_broken_section(sweep.broken))
     return sections
+
+
+def _not_recorded(done: pd.DataFrame) -> list[str]:
+    """A sentence naming the family's metrics (issue 24) that the runs did not record."""
+    missing = [f"`{metric}`" for metric in FAMILY_METRICS if metric not in done]
+    if not missing:
+        return []
+    return [f"Not recorded in these runs (made before issue 24): {', '.join(missing)}."]
 
 
 def _failures_section(sweep: SweepRuns) -> Section:
@@ -267,7 +279,8 @@ def write_sweep_report(
     out_root: Path = Path("reports"),
     train_dir: Path | None = None,
 ) -> WrittenReport:
-    """Build ``<out_root>/<name>/`` from ``sweep_dir``.
+    """Build ``<out_root>/<name>/`` from ``sweep_dir``, holding the folder's lock
+    (:func:`prr_experiments.io.folder_lock`: two sweeps writing one report take turns).
 
     Parameters
     ----------
@@ -294,27 +307,36 @@ def write_sweep_report(
         If the report folder holds a ``tuned.json`` that cannot be read (nothing is written).
     StudyError
         A study only: if a sweep is not a study, or no A-S arm has a partner (nothing is
-        written).
+        written); a family sweep: :class:`.family_analysis.FamilyError`, one of them.
     """
     sweep_dir = Path(sweep_dir)
     sweep = collect(sweep_dir)
     name = name or f"sweep-{sweep_dir.name}"
+    report_dir = Path(out_root) / name
+    # Everything that can refuse the report is read first: a refused report writes nothing.
     if is_study(sweep.runs):
         # A study's runs carry condition and arm labels: the paired robustness report.
         train = read_study(train_dir) if train_dir is not None else None
-        folder = write_study_report(study_of(sweep_dir, sweep.runs), Path(out_root) / name, train)
+        study = study_of(sweep_dir, sweep.runs)
+        with folder_lock(report_dir):
+            folder = write_study_report(study, report_dir, train)
         return WrittenReport(folder, sweep.broken)
-    report_dir = Path(out_root) / name
+    if is_family(sweep.runs):
+        family = family_of(sweep_dir, sweep.runs)
+        with folder_lock(report_dir):
+            folder = write_family_report(family, report_dir)
+        return WrittenReport(folder, sweep.broken)
     tuned = read_tuned(report_dir / TUNED_FILE)
-    report_dir.mkdir(parents=True, exist_ok=True)
-    summary = sweep.summary()
-    write_atomic(report_dir / "summary.csv", lambda tmp: summary.to_csv(tmp, index=False))
-    write_parquet(
-        report_dir / "summary.parquet",
-        summary.astype({c: str for c in summary.columns if summary[c].dtype == object}),
-    )
-    sections = build_sections(sweep, sweep_dir, report_dir, tuned)
-    write_pages(report_dir, render_markdown(f"Sweep report: {name}", sections))
+    with folder_lock(report_dir):
+        report_dir.mkdir(parents=True, exist_ok=True)
+        summary = sweep.summary()
+        write_atomic(report_dir / "summary.csv", lambda tmp: summary.to_csv(tmp, index=False))
+        write_parquet(
+            report_dir / "summary.parquet",
+            summary.astype({c: str for c in summary.columns if summary[c].dtype == object}),
+        )
+        sections = build_sections(sweep, sweep_dir, report_dir, tuned)
+        write_pages(report_dir, render_markdown(f"Sweep report: {name}", sections))
     return WrittenReport(report_dir, sweep.broken)
 
 

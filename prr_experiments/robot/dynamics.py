@@ -98,7 +98,7 @@ def new_state_terms():
     )
 
 
-@jit(inline=True)
+@jit
 def state_terms_into(geometry, pose, pose_rate, terms, with_basis=True):
     """Fill ``terms`` (a :class:`StateTerms`, from :func:`new_state_terms`) for ``(X, X_dot)``;
     without ``with_basis`` only ``q`` and the velocity maps (the inertia basis is left as it
@@ -254,7 +254,7 @@ def _inverse_transpose_row(jac_inv, leg, vector):
     return jac_inv[0, leg] * vector[0] + jac_inv[1, leg] * vector[1] + jac_inv[2, leg] * vector[2]
 
 
-@jit(inline=True)
+@jit
 def regressor_into(terms, ref_rate, ref_accel, regressor_out):
     """Regressor ``Y(q, q_dot, u, u_dot)`` (3, 6) with ``H u_dot + C u + F_v u = Y theta``.
 
@@ -378,7 +378,7 @@ def plant_derivative_into(geometry, theta, state, force, terms, scratch, out):
     """
     pose = state[:3]
     pose_rate = state[3:]
-    status, _, _ = state_terms_into(geometry, pose, pose_rate, terms)
+    status, _, _ = state_terms_into(geometry, pose, pose_rate, terms, True)
     if status != STATUS_OK:
         return status
     accel = out[3:]

@@ -43,8 +43,7 @@ def mass_and_bias_into(geometry, theta, pose, pose_rate, jac_out, mass_out, bias
     # period); split into calls it would pay numba's reference counting on every record field
     # (docs/architecture.md).
     directions = geometry.guide_directions
-    link_length = geometry.link_length
-    inv_length_sq = 1.0 / (link_length * link_length)
+    lengths = geometry.link_lengths
     platform_mass, platform_inertia = theta[0], theta[1]
     link_mass, link_inertia, slider_mass = theta[2], theta[3], theta[4]
     cos_phi = math.cos(pose[2])
@@ -63,6 +62,8 @@ def mass_and_bias_into(geometry, theta, pose, pose_rate, jac_out, mass_out, bias
         reachable, rho, cx, cy, wx, wy = leg_slider_position(geometry, leg, pose, cos_phi, sin_phi)
         if not reachable:
             return STATUS_UNREACHABLE
+        link_length = lengths[leg]
+        inv_length_sq = 1.0 / (link_length * link_length)
         ux = directions[leg, 0]
         uy = directions[leg, 1]
         ecx = -cy

@@ -43,6 +43,19 @@ def _validate_positive(name: str, value: float) -> None:
         raise ValueError(f"{name} = {value!r} is not allowed: it must be a finite number > 0")
 
 
+def rotated_guides(directions: np.ndarray, angles) -> np.ndarray:
+    """Each guide direction (row of ``directions``, (3, 2)) rotated by its angle (3,) (rad):
+    a calibration error of the guides."""
+    angles = np.asarray(angles, dtype=float)
+    cos, sin = np.cos(angles), np.sin(angles)
+    return np.column_stack(
+        [
+            cos * directions[:, 0] - sin * directions[:, 1],
+            sin * directions[:, 0] + cos * directions[:, 1],
+        ]
+    )
+
+
 @dataclass(frozen=True)
 class RobotGeometry:
     """Layout of the three legs, in SI units.
@@ -58,11 +71,14 @@ class RobotGeometry:
         Platform joint ``b_i`` in the platform frame, relative to the platform's mass
         centre (m).
     link_length : float
-        Length ``L`` of every intermediate link (m).
+        Nominal length ``L`` of the intermediate links (m).
     branches : array_like, shape (3,)
         Assembly branch ``sigma_i`` (+1 or -1) of each leg.
     stroke_limits : array_like, shape (3, 2)
         Allowed ``[rho_min, rho_max]`` of each slider (m).
+    link_length_errors : array_like, shape (3,)
+        Each link's length minus ``L`` (m): leg i's link is ``L + link_length_errors[i]``
+        (a manufactured robot's links differ a little; the default is the ideal robot).
     """
 
     guide_points: np.ndarray
@@ -73,6 +89,7 @@ class RobotGeometry:
     stroke_limits: np.ndarray = field(
         default_factory=lambda: np.tile(np.array([-np.inf, np.inf]), (3, 1))
     )
+    link_length_errors: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
     def __post_init__(self) -> None:
         points = np.array(self.guide_points, dtype=float)
@@ -80,12 +97,14 @@ class RobotGeometry:
         joints = np.array(self.platform_joints, dtype=float)
         branches = np.array(self.branches, dtype=float).reshape(-1)
         strokes = np.array(self.stroke_limits, dtype=float)
+        errors = np.array(self.link_length_errors, dtype=float).reshape(-1)
         for name, value, shape in (
             ("guide_points", points, (3, 2)),
             ("guide_directions", directions, (3, 2)),
             ("platform_joints", joints, (3, 2)),
             ("branches", branches, (3,)),
             ("stroke_limits", strokes, (3, 2)),
+            ("link_length_errors", errors, (3,)),
         ):
             if value.shape != shape:
                 raise ValueError(f"{name} has shape {value.shape}; allowed: shape {shape}")
@@ -110,12 +129,15 @@ class RobotGeometry:
                 "with min < max"
             )
         _validate_positive("link_length", float(self.link_length))
+        for leg, error in enumerate(errors):
+            _validate_positive(f"link length of leg {leg + 1}", float(self.link_length + error))
         object.__setattr__(self, "guide_points", points)
         object.__setattr__(self, "guide_directions", directions / norms[:, None])
         object.__setattr__(self, "platform_joints", joints)
         object.__setattr__(self, "branches", branches)
         object.__setattr__(self, "stroke_limits", strokes)
         object.__setattr__(self, "link_length", float(self.link_length))
+        object.__setattr__(self, "link_length_errors", errors)
 
     @classmethod
     def default(
@@ -141,6 +163,11 @@ class RobotGeometry:
         return cls(points, directions, joints, link_length)
 
     @property
+    def link_lengths(self) -> np.ndarray:
+        """Each leg's link length ``L + link_length_errors`` (3,) (m)."""
+        return self.link_length + self.link_length_errors
+
+    @property
     def platform_radius(self) -> float:
         """Mean distance of the platform joints from the mass centre (m), a length scale."""
         return float(np.mean(np.linalg.norm(self.platform_joints, axis=1)))
@@ -153,7 +180,7 @@ class RobotGeometry:
             np.ascontiguousarray(self.platform_joints),
             np.ascontiguousarray(self.branches),
             np.ascontiguousarray(self.stroke_limits),
-            float(self.link_length),
+            np.ascontiguousarray(self.link_lengths),
             self.platform_radius,
         )
 

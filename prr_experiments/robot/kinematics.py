@@ -95,7 +95,8 @@ def leg_slider_position(geometry, leg, pose, cos_phi, sin_phi):
     wy = pose[1] + cy - geometry.guide_points[leg, 1]
     along = wx * ux + wy * uy
     across = -wx * uy + wy * ux
-    radicand = geometry.link_length * geometry.link_length - across * across
+    length = geometry.link_lengths[leg]
+    radicand = length * length - across * across
     if not radicand >= 0.0:
         return False, math.nan, cx, cy, wx, wy
     return True, along + geometry.branches[leg] * math.sqrt(radicand), cx, cy, wx, wy
@@ -130,11 +131,12 @@ def platform_conditioning(geometry, direct_rows):
     three link lines meet in a point or are parallel and the platform can move with the sliders
     locked.
     """
-    link_length = geometry.link_length
+    lengths = geometry.link_lengths
     platform_radius = geometry.platform_radius
     scaled = np.empty((3, 3))
     product = 1.0
     for leg in range(3):
+        link_length = lengths[leg]
         scaled[leg, 0] = direct_rows[leg, 0] / link_length
         scaled[leg, 1] = direct_rows[leg, 1] / link_length
         scaled[leg, 2] = direct_rows[leg, 2] / (link_length * platform_radius)
@@ -211,10 +213,11 @@ def velocity_maps_into(
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     phi_rate = pose_rate[2]
-    link_length = geometry.link_length
-    inv_length_sq = 1.0 / (link_length * link_length)
+    lengths = geometry.link_lengths
     min_ratio = np.inf
     for leg in range(3):
+        link_length = lengths[leg]
+        inv_length_sq = 1.0 / (link_length * link_length)
         cx, cy, ux, uy, dx, dy = _link_vector(
             points, directions, joints, leg, pose, q[leg], cos_phi, sin_phi
         )
@@ -277,7 +280,7 @@ def velocity_maps_into(
     return min_ratio
 
 
-@jit(inline=True)
+@jit
 def forward_kinematics_into(geometry, q, guess, pose_out, tolerance, max_iterations):
     """Platform pose of the slider positions ``q`` by Newton iteration on the inverse kinematics.
 
@@ -344,6 +347,7 @@ def jacobian_into(geometry, pose, q, jac):
     # Record fields read once per call, not once per leg.
     points, directions = geometry.guide_points, geometry.guide_directions
     joints = geometry.platform_joints
+    lengths = geometry.link_lengths
     cos_phi = math.cos(pose[2])
     sin_phi = math.sin(pose[2])
     smallest = np.inf
@@ -352,7 +356,7 @@ def jacobian_into(geometry, pose, q, jac):
             points, directions, joints, leg, pose, q[leg], cos_phi, sin_phi
         )
         delta = dx * ux + dy * uy
-        smallest = min(smallest, abs(delta) / geometry.link_length)
+        smallest = min(smallest, abs(delta) / lengths[leg])
         jac[leg, 0] = dx / delta
         jac[leg, 1] = dy / delta
         jac[leg, 2] = (-dx * cy + dy * cx) / delta

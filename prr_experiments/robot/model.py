@@ -117,9 +117,10 @@ class PRRRobot:
         q = np.empty(3)
         status, leg = kin.inverse_kinematics_into(self._record, pose, q)
         if status != kin.STATUS_OK:
+            length = self.geometry.link_lengths[leg]
             raise UnreachablePoseError(
                 f"pose X = {_format_pose(pose)} is unreachable: leg {leg + 1} cannot span the "
-                f"distance from its guide with a link of length L = {self.link_length} m"
+                f"distance from its guide with a link of length L = {length} m"
             )
         if check:
             self._check_pose_terms(pose, q)
@@ -136,7 +137,7 @@ class PRRRobot:
         deltas = np.empty(3)
         kin.leg_terms_into(self._record, pose, q, rows, deltas)
         conditioning = kin.platform_conditioning(self._record, rows)
-        return np.abs(deltas) / self.link_length, conditioning
+        return np.abs(deltas) / self.geometry.link_lengths, conditioning
 
     def check_pose(self, pose) -> None:
         """Raise the specific error if the pose is unreachable, singular or out of stroke."""

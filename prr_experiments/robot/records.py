@@ -33,8 +33,8 @@ class GeometryRecord(NamedTuple):
         Assembly branch ``sigma_i`` (+1 or -1).
     stroke_limits : ndarray, shape (3, 2)
         ``[rho_min, rho_max]`` of each slider (m), infinite for none.
-    link_length : float
-        ``L`` (m).
+    link_lengths : ndarray, shape (3,)
+        Each leg's link length ``L_i`` (m): the robot's ``L`` plus that leg's error.
     platform_radius : float
         Mean distance of the platform joints from the mass centre (m), a length scale.
     """
@@ -44,7 +44,7 @@ class GeometryRecord(NamedTuple):
     platform_joints: np.ndarray
     branches: np.ndarray
     stroke_limits: np.ndarray
-    link_length: float
+    link_lengths: np.ndarray
     platform_radius: float
 
 

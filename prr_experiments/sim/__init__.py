@@ -6,6 +6,7 @@ dataclasses and :class:`SimulationResult`. Compiled layer: the records of
 Python-stepped plants (scipy, MuJoCo) in :mod:`~prr_experiments.sim.stepped_plants`.
 """
 
+from prr_experiments.sim.population import PopulationSettings
 from prr_experiments.sim.result import SimulationResult
 from prr_experiments.sim.settings import PayloadSettings, SensorSettings, SimSettings
 from prr_experiments.sim.setup import (
@@ -19,6 +20,7 @@ from prr_experiments.sim.simulate import execute, execute_replicates, simulate
 
 __all__ = [
     "PayloadSettings",
+    "PopulationSettings",
     "RunSetup",
     "RunSetupError",
     "SensorSettings",

@@ -138,6 +138,16 @@ _FRICTION_PER_LEG = (
 )
 
 
+def viscous_coefficients(settings: FrictionSettings, robot_viscous: float) -> np.ndarray:
+    """The per-leg viscous coefficient (3,) (N s/m) of ``settings``' law: the robot's ``f_v``
+    for ``none`` or an unset ``viscous``, LuGre's canonical one for an unset LuGre."""
+    if settings.law == "none" or (settings.viscous is None and settings.law != "lugre"):
+        return np.full(3, float(robot_viscous))
+    if settings.viscous is None:
+        return np.full(3, LUGRE_VISCOUS)
+    return np.array(settings.viscous, dtype=float)
+
+
 def friction_model(settings: FrictionSettings, robot_viscous: float) -> FrictionModel:
     """The compiled friction of the plant; ``robot_viscous`` is the robot's ``f_v``."""
     law = {
@@ -146,15 +156,9 @@ def friction_model(settings: FrictionSettings, robot_viscous: float) -> Friction
         "stribeck": FrictionLaw.STRIBECK,
         "lugre": FrictionLaw.LUGRE,
     }[settings.law]
-    if settings.law == "none" or (settings.viscous is None and settings.law != "lugre"):
-        viscous = np.full(3, float(robot_viscous))
-    elif settings.viscous is None:
-        viscous = np.full(3, LUGRE_VISCOUS)
-    else:
-        viscous = np.array(settings.viscous, dtype=float)
     return FrictionModel(
         law=int(law),
-        viscous=viscous,
+        viscous=viscous_coefficients(settings, robot_viscous),
         coulomb=np.array(settings.coulomb, dtype=float),
         static=np.array(settings.static, dtype=float),
         stribeck_velocity=np.array(settings.stribeck_velocity, dtype=float),

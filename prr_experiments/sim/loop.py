@@ -69,7 +69,7 @@ def plant_status(plant, plant_state):
     if status == RunStatus.COMPLETED:
         leg_terms_into(geometry, plant_state[:3], work[0], work[1:4], work[4])
         for i in range(3):
-            near = abs(work[4, i]) / geometry.link_length < limits.guide_threshold
+            near = abs(work[4, i]) / geometry.link_lengths[i] < limits.guide_threshold
             if near and leg < 0:
                 status, detail, leg = RunStatus.SINGULAR, PlantDetail.GUIDE, i
     if status == RunStatus.COMPLETED:
@@ -116,7 +116,9 @@ def joint_state_into(geometry, plant_state, out):
     inverse_kinematics_into(geometry, plant_state[:3], q_true)
     jac = np.empty((3, 3))
     jacobian_into(geometry, plant_state[:3], q_true, jac)
-    out[3:6] = mat_vec(jac, plant_state[3:6])
+    rate = mat_vec(jac, plant_state[3:6])
+    for leg in range(3):
+        out[3 + leg] = rate[leg]
 
 
 @jit
@@ -156,10 +158,11 @@ def control_sample(k, plant, plant_state, joint_state, sensor, params, state, re
     status, detail, leg = plant_status(plant, plant_state)
     if status != RunStatus.COMPLETED:
         return status, detail, ControlStatus.OK, leg
-    log.pose[k, :] = plant_state[:3]
-    log.pose_rate[k, :] = plant_state[3:6]
-    log.q[k, :] = joint_state[:3]
-    log.q_dot[k, :] = joint_state[3:6]
+    for j in range(3):
+        log.pose[k, j] = plant_state[j]
+        log.pose_rate[k, j] = plant_state[3 + j]
+        log.q[k, j] = joint_state[j]
+        log.q_dot[k, j] = joint_state[3 + j]
     bristle_rate = np.empty(3)
     friction_into(
         plant.friction, joint_state[3:6], plant_state[6:9], log.friction_force[k], bristle_rate
@@ -267,28 +270,15 @@ def _replicate_into(outcomes, r, plants, sensors, params, states, references, in
     outcomes[r, 4] = outcome.leg
 
 
-@jit
-def run_replicates(plants, sensors, params, states, references, initial_state, substeps, logs):
-    """:func:`run_closed_loop` for every replicate (typed lists of their records, one log
-    each), one after another in one compiled call; returns the outcomes as rows of an (R, 5)
-    int array."""
-    count = len(plants)
-    outcomes = np.empty((count, 5), dtype=np.int64)
-    for r in range(count):
-        _replicate_into(
-            outcomes, r, plants, sensors, params, states, references, initial_state, substeps,
-            logs,
-        )  # fmt: skip
-    return outcomes
-
-
 @jit(parallel=True)
 def run_replicates_parallel(
     plants, sensors, params, states, references, initial_state, substeps, logs
 ):
-    """:func:`run_replicates` with the replicates spread over numba's threads
-    (``numba.prange``; ``numba.set_num_threads`` sets how many). Each replicate has its own
-    state, log and outcome row, so the results equal the serial loop's bit for bit."""
+    """:func:`run_closed_loop` for every replicate (typed lists of their records, one log
+    each) in one compiled call, spread over numba's threads (``numba.prange``;
+    ``numba.set_num_threads`` sets how many); returns the outcomes as rows of an (R, 5) int
+    array. Each replicate has its own state, log and outcome row, so the results equal those
+    of one run after another bit for bit."""
     count = len(plants)
     outcomes = np.empty((count, 5), dtype=np.int64)
     for r in prange(count):
@@ -306,7 +296,8 @@ def first_bad_pose(plant, poses):
     detail and leg; ``(-1, COMPLETED, NONE, -1)`` if all are fine."""
     state = np.zeros(9)
     for k in range(poses.shape[0]):
-        state[:3] = poses[k]
+        for j in range(3):
+            state[j] = poses[k, j]
         status, detail, leg = plant_status(plant, state)
         if status != RunStatus.COMPLETED:
             return k, status, detail, leg

@@ -94,8 +94,12 @@ class SimSettings:
     torque_limit : float, optional
         Motor torque saturation (N*m), None for none.
     replicates : int
-        How many runs of the same setup with seeds ``s .. s + N - 1`` for every random effect
-        (sensor noise, disturbance noise, torque noise, random model errors).
+        How many runs of the same setup with seeds ``s + r`` for every random effect (sensor
+        noise, disturbance noise, torque noise, random model errors, a population's robots),
+        ``r`` from ``first_replicate`` to ``first_replicate + replicates - 1``.
+    first_replicate : int
+        The first replicate's number: ``sim.first_replicate=17 sim.replicates=1`` reruns
+        replicate 17 of a study alone, exactly.
     threads : int
         Threads that run a run's replicates at once (``numba.prange``; at most numba's
         ``NUMBA_NUM_THREADS``); 1 runs them one after another. Keep 1 under a launcher that
@@ -124,6 +128,7 @@ class SimSettings:
     )
     sensor: SensorSettings = SensorSettings()
     replicates: int = limited(1, Integer(1, 10_000))
+    first_replicate: int = limited(0, Integer(0, 10**6))
     threads: int = limited(1, Integer(1, MAX_THREADS))
 
     def __post_init__(self) -> None:

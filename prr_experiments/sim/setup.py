@@ -16,28 +16,22 @@ from dataclasses import dataclass
 import numpy as np
 
 from prr_experiments.control import Controller
-from prr_experiments.control.records import ControllerParams, EstimatorMode
+from prr_experiments.control.records import ControllerParams
 from prr_experiments.robot import PRRRobot
 from prr_experiments.robot.model import _format_pose
-from prr_experiments.sim.effects import (
-    IDEAL_EFFECTS,
-    PlantEffects,
-    actuator_model,
-    disturbance_signals,
-    friction_model,
-)
+from prr_experiments.sim.effects import IDEAL_EFFECTS, PlantEffects
 from prr_experiments.sim.loop import first_bad_pose
 from prr_experiments.sim.plant_dynamics import STATE_SIZE
+from prr_experiments.sim.population import NO_POPULATION, PopulationSettings
 from prr_experiments.sim.records import (
-    FrictionLaw,
-    HealthLimits,
     PayloadSchedule,
     PlantDetail,
     PlantModel,
     References,
     SensorModel,
-    VelocitySource,
 )
+from prr_experiments.sim.replicates import replicate_records
+from prr_experiments.sim.run_records import plant_model
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
 from prr_experiments.sim.stepping import peak_slider_speed, step_limit, substeps_for
 from prr_experiments.trajectories import TrajectoryError
@@ -83,45 +77,6 @@ def reference_samples(trajectory, times: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(np.hstack(trajectory.evaluate(times)))
 
 
-def plant_model(
-    robot: PRRRobot,
-    settings: SimSettings,
-    payload: PayloadSchedule,
-    effects: PlantEffects | None = None,
-    times: np.ndarray | None = None,
-    seed_offset: int = 0,
-) -> PlantModel:
-    """The compiled plant of ``robot``: the run's true parameters, its real-world effects over
-    the sample ``times`` (``seed_offset``: the replicate) and the health limits."""
-    effects = IDEAL_EFFECTS if effects is None else effects
-    times = np.zeros(1) if times is None else times
-    period = settings.control_period
-    limits = HealthLimits(
-        float(robot.guide_singularity_threshold),
-        float(robot.platform_singularity_threshold),
-        float(settings.divergence_speed),
-    )
-    return PlantModel(
-        geometry=robot.geometry_record,
-        payload=payload,
-        friction=friction_model(effects.friction, robot.parameters.viscous_friction),
-        disturbance=disturbance_signals(effects.disturbance, times, period, seed_offset),
-        actuator=actuator_model(
-            effects.actuator, robot.parameters.transmission_ratio, times.size, seed_offset
-        ),
-        limits=limits,
-    )
-
-
-def payload_schedule(robot: PRRRobot, payload: PayloadSettings, period: float) -> PayloadSchedule:
-    """The plant's true parameters over the run (the one place a payload is applied)."""
-    loaded = robot.parameters.with_payload(payload.mass, payload.inertia).theta()
-    if payload.step_time is None:
-        return PayloadSchedule(loaded, loaded, 0)
-    step_index = int(math.ceil(payload.step_time / period - 1e-9))
-    return PayloadSchedule(robot.theta, loaded, step_index)
-
-
 def check_reference(robot: PRRRobot, settings: SimSettings, times, references) -> None:
     """Raise :class:`TrajectoryError` naming the first sample's time and pose that is unusable."""
     model = plant_model(robot, settings, PayloadSchedule(robot.theta, robot.theta, 0))
@@ -136,49 +91,6 @@ def check_reference(robot: PRRRobot, settings: SimSettings, times, references) -
             f"trajectory is not usable at t = {times[index]:.6g} s, pose "
             f"{_format_pose(references[index, :3])}: {why}"
         )
-
-
-def sensor_model(
-    settings: SimSettings, robot: PRRRobot, n: int, seed_offset: int = 0
-) -> SensorModel:
-    """The sensors of ``settings.sensor`` over ``n`` samples, noise drawn from its seed
-    (plus ``seed_offset``, the replicate)."""
-    sensor = settings.sensor
-    rng = np.random.default_rng(sensor.seed + seed_offset)
-    position_noise = np.zeros((n, 3))
-    velocity_noise = np.zeros((n, 3))
-    if sensor.position_noise > 0:
-        position_noise[:] = sensor.position_noise * rng.standard_normal((n, 3))
-    if sensor.velocity_noise > 0:
-        velocity_noise[:] = sensor.velocity_noise * rng.standard_normal((n, 3))
-    resolution = (
-        robot.parameters.screw_lead / sensor.encoder_counts if sensor.encoder_counts else 0.0
-    )
-    source = {
-        "exact": VelocitySource.EXACT,
-        "difference": VelocitySource.DIFFERENCE,
-        "filtered_difference": VelocitySource.FILTERED_DIFFERENCE,
-    }[sensor.velocity]
-    return SensorModel(
-        float(resolution),
-        int(source),
-        float(sensor.velocity_filter_rate),
-        position_noise,
-        velocity_noise,
-    )
-
-
-@dataclass(frozen=True)
-class Replicate:
-    """What differs between the replicates of a run: the seeds of its random effects and the
-    records they make (and the controller, when the model error is random)."""
-
-    index: int
-    seeds: dict
-    controller: Controller
-    plant: PlantModel
-    sensor: SensorModel
-    params: ControllerParams
 
 
 @dataclass(frozen=True)
@@ -210,7 +122,8 @@ class RunSetup:
         0's.
     substeps : int
         RK4 steps per control period: ``settings.substeps``, or derived from
-        ``settings.max_step`` and the friction law (:mod:`prr_experiments.sim.stepping`).
+        ``settings.max_step`` and the friction law (:mod:`prr_experiments.sim.stepping`; the
+        most any replicate's plant needs).
     """
 
     robot: PRRRobot
@@ -232,52 +145,6 @@ class RunSetup:
     def theta_true(self) -> np.ndarray:
         """The plant's parameters after any payload step (6,)."""
         return self.plant.payload.theta_after
-
-
-def true_parameters(theta: np.ndarray, friction, count: int) -> np.ndarray:
-    """The plant's ``theta`` with ``count`` entries: ``theta`` (6,) and, for 12, the per-leg
-    friction a controller's friction columns stand for: the Coulomb force (0 for the viscous
-    law; for Stribeck and LuGre the best Coulomb-plus-viscous description, not exact) and the
-    viscous coefficient beyond the shared ``f_v``."""
-    if count <= theta.size:
-        return theta[:count].copy()
-    coulomb = friction.coulomb if friction.law != FrictionLaw.VISCOUS else np.zeros(3)
-    return np.concatenate([theta, coulomb, friction.viscous - theta[5]])
-
-
-def true_parameter_series(schedule, friction, count: int, samples: int) -> np.ndarray:
-    """The plant's true parameters during each of the first ``samples`` control periods,
-    shape (samples, count): :func:`true_parameters` of ``schedule.theta_before`` before the
-    payload step's sample, of ``schedule.theta_after`` from it on (as the plants apply it)."""
-    before = true_parameters(schedule.theta_before, friction, count)
-    after = true_parameters(schedule.theta_after, friction, count)
-    stepped = np.arange(samples) >= schedule.step_index
-    return np.where(stepped[:, None], after, before)
-
-
-def _run_params(
-    controller: Controller, settings: SimSettings, schedule, friction
-) -> ControllerParams:
-    """The controller's parameters for this run: the torque limit of ``settings`` applied, the
-    oracle's true parameters filled in (the controller itself is never written)."""
-    params = controller.params
-    if settings.torque_limit is not None:
-        params = params._replace(
-            torque_limit=np.minimum(params.torque_limit, settings.torque_limit)
-        )
-    if params.estimator.mode == EstimatorMode.ORACLE:
-        # Simulation only: the oracle estimator is given the plant's true parameters.
-        truth = true_parameters(schedule.theta_after, friction, params.theta_nominal.size)
-        params = params._replace(estimator=params.estimator._replace(theta_true=truth))
-    return params
-
-
-def _seeds(settings: SimSettings, effects: PlantEffects, replicate: int) -> dict:
-    return {
-        "sensor_seed": settings.sensor.seed + replicate,
-        "disturbance_seed": effects.disturbance.seed + replicate,
-        "actuator_seed": effects.actuator.seed + replicate,
-    }
 
 
 def _checked_controllers(controller, settings: SimSettings) -> tuple[Controller, ...]:
@@ -341,11 +208,13 @@ def prepare_run(
     settings: SimSettings | None = None,
     payload: PayloadSettings | None = None,
     effects: PlantEffects | None = None,
+    population: PopulationSettings | None = None,
 ) -> RunSetup:
     """Check and assemble one run (nothing is simulated).
 
     ``controller`` may be one controller per replicate (a random model error), else the one
-    controller runs every replicate.
+    controller runs every replicate. With ``population`` (:mod:`prr_experiments.sim.population`)
+    every replicate's plant is a robot of its own; the reference is checked on ``robot``.
 
     Raises
     ------
@@ -359,6 +228,14 @@ def prepare_run(
     effects = IDEAL_EFFECTS if effects is None else effects
     if settings.plant == "mujoco" and (problem := effects.mujoco_problem()):
         raise RunSetupError("sim.plant", f"sim.plant = 'mujoco' is not allowed with {problem}")
+    population = NO_POPULATION if population is None else population
+    if settings.plant == "mujoco" and population.robots and population.coulomb_max > 0:
+        raise RunSetupError(
+            "sim.plant",
+            "sim.plant = 'mujoco' is not allowed with population = 'robots' and "
+            f"population.coulomb_max = {population.coulomb_max!r}: the MuJoCo plant has viscous "
+            "friction only (allowed: population.coulomb_max=0, or sim.plant=model)",
+        )
     controllers = _checked_controllers(controller, settings)
     times = sample_times(settings.run_duration(trajectory), settings.control_rate)
     reference_array = reference_samples(trajectory, times)
@@ -367,21 +244,9 @@ def prepare_run(
     except TrajectoryError as error:
         raise UnusableTrajectoryError("trajectory", str(error)) from error
     initial_state = _initial_state(robot, settings, reference_array)
-    schedule = payload_schedule(robot, payload, settings.control_period)
-    replicates = []
-    for index in range(settings.replicates):
-        own = controllers[index] if len(controllers) > 1 else controllers[0]
-        plant = plant_model(robot, settings, schedule, effects, times, index)
-        replicates.append(
-            Replicate(
-                index=index,
-                seeds=_seeds(settings, effects, index),
-                controller=own,
-                plant=plant,
-                sensor=sensor_model(settings, robot, times.size, index),
-                params=_run_params(own, settings, schedule, plant.friction),
-            )
-        )
+    replicates = replicate_records(
+        robot, controllers, settings, payload, effects, population, times
+    )
     first = replicates[0]
     references = References(
         np.ascontiguousarray(reference_array[:, 0:3]),
@@ -402,5 +267,5 @@ def prepare_run(
         initial_state=initial_state,
         effects=effects,
         replicates=tuple(replicates),
-        substeps=_substeps(settings, first.plant, reference_array),
+        substeps=max(_substeps(settings, one.plant, reference_array) for one in replicates),
     )

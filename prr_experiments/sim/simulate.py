@@ -12,16 +12,11 @@ from prr_experiments.robot import PRRRobot
 from prr_experiments.sim import loop
 from prr_experiments.sim.effects import PlantEffects
 from prr_experiments.sim.records import LoopOutcome, RunStatus, new_run_log
+from prr_experiments.sim.replicates import Replicate
 from prr_experiments.sim.result import SimulationResult
+from prr_experiments.sim.run_records import true_parameter_series, true_parameters
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
-from prr_experiments.sim.setup import (
-    Replicate,
-    RunSetup,
-    detail_text,
-    prepare_run,
-    true_parameter_series,
-    true_parameters,
-)
+from prr_experiments.sim.setup import RunSetup, detail_text, prepare_run
 from prr_experiments.sim.stepped_plants import ModelPlant, ScipyPlant, run_stepped_loop
 
 
@@ -70,11 +65,14 @@ def make_plant(setup: RunSetup, replicate: Replicate | None = None):
     ``integrator``) for ``replicate`` (default the first)."""
     settings = setup.settings
     period = settings.control_period
-    model = (replicate or setup.replicates[0]).plant
+    replicate = replicate or setup.replicates[0]
+    model = replicate.plant
     if settings.plant == "mujoco":
         from prr_experiments.sim.mujoco.plant import MujocoPlant
 
-        return MujocoPlant(setup.robot, model, setup.initial_state, period)
+        # The replicate's own robot: a population's draw is built into its MJCF too.
+        robot = replicate.robot if replicate.robot is not None else setup.robot
+        return MujocoPlant(robot, model, setup.initial_state, period)
     if settings.integrator == "scipy":
         return ScipyPlant(model, setup.initial_state, period, settings.rtol, settings.atol)
     return ModelPlant(model, setup.initial_state, period, setup.substeps)
@@ -121,11 +119,15 @@ def execute(setup: RunSetup) -> SimulationResult:
 
 
 def execute_replicates(setup: RunSetup) -> list[SimulationResult]:
-    """Run every replicate of a prepared setup. On our RK4 plant all of them run in one
-    compiled call (:func:`prr_experiments.sim.loop.run_replicates`), on ``settings.threads``
-    threads when that is more than 1 (:func:`~prr_experiments.sim.loop.run_replicates_parallel`;
+    """Run every replicate of a prepared setup: one after another (each :func:`execute`'s
+    compiled call), or, on our RK4 plant with ``settings.threads`` more than 1, all in one
+    compiled call on that many threads (:func:`~prr_experiments.sim.loop.run_replicates_parallel`;
     the results are the same)."""
-    if len(setup.replicates) == 1 or not _compiled(setup):
+    threads = min(setup.settings.threads, len(setup.replicates), numba.config.NUMBA_NUM_THREADS)
+    if threads <= 1 or not _compiled(setup):
+        # A Python loop over the one compiled loop: a compiled loop over the replicates cost a
+        # compilation of its own and of the typed lists (16 s of CPU, issue 23) to save one
+        # call from Python per replicate.
         return [_run_one(setup, replicate) for replicate in setup.replicates]
     plants, sensors, params, states, logs = List(), List(), List(), List(), List()
     for replicate in setup.replicates:
@@ -134,13 +136,8 @@ def execute_replicates(setup: RunSetup) -> list[SimulationResult]:
         params.append(replicate.params)
         states.append(replicate.controller.initial_state(setup.references.pose[0]))
         logs.append(new_run_log(setup.times.size, replicate.params.theta_nominal.size))
-    threads = min(setup.settings.threads, len(setup.replicates), numba.config.NUMBA_NUM_THREADS)
-    if threads > 1:
-        numba.set_num_threads(threads)
-        run = loop.run_replicates_parallel
-    else:
-        run = loop.run_replicates
-    outcomes = run(
+    numba.set_num_threads(threads)
+    outcomes = loop.run_replicates_parallel(
         plants, sensors, params, states, setup.references, setup.initial_state,
         setup.substeps, logs,
     )  # fmt: skip
@@ -170,7 +167,7 @@ def assemble_result(
     done = int(outcome.samples)
     signals = {name: values[:done] for name, values in log.signals._asdict().items()}
     controller = replicate.controller
-    metadata = {**metadata, "replicate": replicate.index, **replicate.seeds}
+    metadata = {**metadata, **replicate.columns()}
     estimator = controller.estimator.mode if controller.estimator is not None else "none"
     return SimulationResult(
         time=setup.times[:done],
@@ -192,7 +189,9 @@ def assemble_result(
         estimator=estimator,
         oracle=controller.is_oracle,
         theta_true=true_parameters(
-            setup.theta_true, replicate.plant.friction, controller.params.theta_nominal.size
+            replicate.plant.payload.theta_after,
+            replicate.plant.friction,
+            controller.params.theta_nominal.size,
         ),
         theta_true_series=true_parameter_series(
             replicate.plant.payload,

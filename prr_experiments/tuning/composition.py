@@ -4,7 +4,7 @@ A Hydra composition costs several times a run of a training condition (about 0.2
 a few ms to a few tens of ms a simulation), and a trial differs from the composition of its
 condition only in the tuned gains. Each condition is therefore composed once, with the tuned
 controller at its documented gains, checked as ``prr-run`` checks its command line, and built
-once for its sampled-data bound; a trial copies that composition and sets its
+once for its sampled-data bound (:mod:`.sampled_cap`); a trial copies that composition and sets its
 ``controller.<gain>`` values, which gives exactly the config Hydra would compose with the
 ``controller.<gain>=<value>`` overrides added (``tests/tuning/test_composition.py``). The copy
 is unpickled from the composition pickled once (OmegaConf configs pickle with their schema
@@ -19,14 +19,14 @@ from dataclasses import dataclass, field
 
 from omegaconf import DictConfig, OmegaConf
 
-from prr_experiments.config.build import ConfigError
-from prr_experiments.control.sampled_limit import lightest_joint_mass
+from prr_experiments.control.sampled_stability import operating_points
 from prr_experiments.experiment import build_experiment, load_config
 from prr_experiments.overrides import COMPOSITION_ERRORS, check_overrides, explain
 from prr_experiments.tuning.conditions import ConditionError
-from prr_experiments.tuning.search_spaces import SampledDataBound
+from prr_experiments.tuning.sampled_cap import ConditionBound, condition_bound
+from prr_experiments.tuning.search_spaces import SEARCHED_BASE
 
-#: Poses along the reference at which the lightest joint-space mass is sought.
+#: Poses along the reference among which each condition's worst one is sought.
 BOUND_POSES = 200
 
 
@@ -43,14 +43,14 @@ class ComposedCondition:
     config : omegaconf.DictConfig
         Its composition with the tuned controller at its documented gains; never modified
         (:meth:`with_gains` copies it).
-    bound : SampledDataBound
-        Its control period and lightest joint-space mass, which cap the sampled gains.
+    bound : ConditionBound
+        The controller's settings and the worst pose, which cap the sampled gains.
     """
 
     overrides: list[str]
     label: str
     config: DictConfig
-    bound: SampledDataBound
+    bound: ConditionBound
     _pickled: bytes = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -88,22 +88,42 @@ def compose(overrides: Sequence[str], label: str) -> DictConfig:
     raise ConditionError(f"condition {label} is not allowed: {problem}")
 
 
-def sampled_data_bound(config: DictConfig) -> SampledDataBound:
-    """The control period (s) and the lightest joint-space mass along the reference (kg) of
-    the run ``config`` composes: what caps the sampled gains (``docs/controllers.md``).
+def sampled_data_bound(config: DictConfig) -> ConditionBound:
+    """What caps the sampled gains on the run ``config`` composes: its controller's settings
+    and, among :data:`BOUND_POSES` poses of its reference, the worst one for the controller
+    at its documented gains (``docs/controllers.md``, "In prr-tune"). The plant is the
+    robot without a payload (a payload only adds mass, which raises the limit) and the model
+    the controller's own.
 
     Raises
     ------
     ConfigError
         If the config is bad input (the checks of
         :func:`~prr_experiments.experiment.build_experiment`).
+    ValueError
+        If the controller has no linearized feedback, or is a composed law on a base its
+        search space does not hold (:data:`~.search_spaces.SEARCHED_BASE`).
     """
     built = build_experiment(config)
     references = built.setup.reference_array
     poses = references[:: max(1, len(references) // BOUND_POSES)]
-    return SampledDataBound(
-        1.0 / built.settings.control_rate, lightest_joint_mass(built.robot, poses)
+    controller = built.controller
+    points = operating_points(
+        built.robot,
+        controller.model,
+        poses,
+        controller.control_period,
+        controller.params.theta_nominal,
     )
+    settings = OmegaConf.to_container(config.controller, resolve=True)
+    name = settings.pop("name")
+    base = SEARCHED_BASE.get(name)
+    if base is not None and settings["base"] != base:
+        raise ValueError(
+            f"controller.base = {settings['base']!r} is not allowed for tuning {name}: its search "
+            f"space holds the gains of base {base!r} (allowed: {base!r})"
+        )
+    return condition_bound(name, settings, points)
 
 
 def compose_conditions(
@@ -122,7 +142,7 @@ def compose_conditions(
         config = compose([*condition, f"controller={controller}"], label)
         try:
             bound = sampled_data_bound(config)
-        except ConfigError as error:
+        except ValueError as error:  # a ConfigError, or a law without a linearized feedback
             raise ConditionError(f"condition {label} is not allowed: {error}") from error
         composed.append(ComposedCondition(list(condition), label, config, bound))
     return composed

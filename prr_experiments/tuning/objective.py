@@ -26,7 +26,7 @@ from prr_experiments.tuning.runs import (
     largest_magnitude,
     run_condition,
 )
-from prr_experiments.tuning.search_spaces import SampledDataBound, suggest_gains
+from prr_experiments.tuning.sampled_cap import ConditionBound, suggest_gains
 
 #: The objective and the torque excess (N*m) of a failed trial: worse than any completed one.
 PENALTY = 1e6
@@ -41,11 +41,11 @@ TORQUE_EXCESS = "torque_excess_Nm"
 
 
 def propose_gains(
-    trial: optuna.Trial, controller: str, bounds: Sequence[SampledDataBound]
+    trial: optuna.Trial, controller: str, bounds: Sequence[ConditionBound]
 ) -> dict[str, float]:
     """The trial's gains: log-uniform in the controller's ranges, each capped so that the
-    velocity ratio stays within the tuning margin on every condition's ``bounds``
-    (:func:`~prr_experiments.tuning.search_spaces.suggest_gains`)."""
+    loop stays within the tuning margin of its sampled-data limit on every condition's
+    ``bounds`` (:func:`~prr_experiments.tuning.sampled_cap.suggest_gains`)."""
     return suggest_gains(
         controller,
         lambda name, low, high: trial.suggest_float(name, low, high, log=True),

@@ -11,6 +11,8 @@ conditions, another controller, objective, torque limit or reference is refused.
 trial of a new study is the controller's documented default gains, so the best can only
 improve on them. Each controller gets the budget and the sampler seed it is given
 (``prr-tune`` gives every controller the same ``--trials`` and ``--seed``; both recorded).
+What a dashboard shows beyond the spec (the search ranges, the stability cap) is
+:mod:`.dashboard`'s.
 """
 
 from __future__ import annotations
@@ -18,15 +20,18 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import optuna
 
 from prr_experiments.experiment import load_config
+from prr_experiments.io import storage_lock
 from prr_experiments.metrics import objective_names
 from prr_experiments.tuning.composition import ComposedCondition, compose_conditions
 from prr_experiments.tuning.conditions import ConditionError
+from prr_experiments.tuning.dashboard import DASHBOARD_ATTRIBUTES, dashboard_attributes
 from prr_experiments.tuning.objective import TrialObjective, torque_excess, trial_outcome
 from prr_experiments.tuning.record import TunedResult
 from prr_experiments.tuning.runs import SIGNED_MAXIMA, reference_errors
@@ -196,22 +201,49 @@ def open_study(
     """
     check_spec(spec)
     conditions = compose_conditions(spec.controller, spec.conditions)
-    study = optuna.create_study(
-        study_name=name or study_name(spec),
-        storage=storage,
-        direction="minimize",
-        load_if_exists=True,
-    )
-    reseed(study, seed)
-    if "controller" in study.user_attrs:
-        _check_resumed(study, spec)
-    else:
-        _initialize(study, spec, seed)
-    started = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.WAITING)
-    if not any(trial.state in started for trial in study.trials):
+    # One process at a time creates the database and the study and queues the defaults (two
+    # prr-tune at once on one SQLite file both wrote its schema, or both queued the defaults).
+    with storage_lock(storage):
+        study = optuna.create_study(
+            study_name=name or study_name(spec),
+            storage=storage,
+            direction="minimize",
+            load_if_exists=True,
+        )
+        reseed(study, seed)
+        if "controller" in study.user_attrs:
+            _check_resumed(study, spec)
+        else:
+            _initialize(study, spec, seed)
         defaults = load_config([f"controller={spec.controller}"]).controller
-        study.enqueue_trial({key: float(defaults[key]) for key in SEARCH_SPACES[spec.controller]})
+        gains = {key: float(defaults[key]) for key in SEARCH_SPACES[spec.controller]}
+        _describe(study, spec, conditions, gains)
+        states = optuna.trial.TrialState
+        started = (states.COMPLETE, states.WAITING, states.RUNNING)
+        if not any(trial.state in started for trial in study.trials):
+            study.enqueue_trial(gains)
     return study, _objective(spec, conditions, study)
+
+
+def _describe(
+    study: optuna.Study,
+    spec: TuningSpec,
+    conditions: list[ComposedCondition],
+    default_gains: dict[str, float],
+) -> None:
+    """Store what a dashboard shows beside the spec (:mod:`.dashboard`) and the name of the
+    minimized value, unless the study has them (a study made before them gets them now)."""
+    if not all(key in study.user_attrs for key in DASHBOARD_ATTRIBUTES):
+        bounds = [condition.bound for condition in conditions]
+        for key, value in dashboard_attributes(spec.controller, bounds, default_gains).items():
+            study.set_user_attr(key, value)
+    if study.metric_names is None:
+        normalized = spec.reference is not None
+        name = f"mean normalized {spec.objective}" if normalized else spec.objective
+        # Optuna marks metric names experimental (since 3.2); the warning says nothing to a user.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            study.set_metric_names([name])
 
 
 def _objective(

@@ -17,7 +17,7 @@ from prr_experiments.sim import (
 )
 from prr_experiments.sim.plant_dynamics import STATE_SIZE, new_plant_work, rates_at_into
 from prr_experiments.sim.records import PayloadSchedule
-from prr_experiments.sim.setup import plant_model
+from prr_experiments.sim.run_records import plant_model
 from tests.conftest import pose_rates, workspace_poses
 
 REFERENCES = reference_samples(tr.paper(), sample_times(0.03, 10_000.0))

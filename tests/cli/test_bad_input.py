@@ -10,7 +10,11 @@ CASES = [
     (
         ["controller=foo"],
         2,
-        ["controller=foo is not an option", "allowed: adaptive, adaptive_matched, as, pd"],
+        [
+            "controller=foo is not an option",
+            "allowed: adaptive, adaptive_matched, as, as_diagonal, contouring, "
+            "contouring_diagonal, cross_coupled, cross_coupled_diagonal, pd",
+        ],
     ),
     (["trajectory=spiral"], 2, ["trajectory=spiral is not an option", "paper_eq25_literal"]),
     (["robot.platform_mass=-1"], 2, ["robot.platform_mass = -1.0", "(0, 1000] (kg)"]),
@@ -124,7 +128,10 @@ CASES = [
     (
         ["friction=coulomb", "friction.coulomb=[-1,0,0]"],
         2,
-        ["friction.coulomb = [-1.0, 0.0, 0.0] is not allowed: three finite numbers >= 0 (N)"],
+        [
+            "friction.coulomb = [-1.0, 0.0, 0.0] is not allowed: a list of 3 finite numbers "
+            "(one per leg, N), each a number in [0, 10000]"
+        ],
     ),
     (
         ["friction=lugre", "friction.sigma_0=[1,1]"],
@@ -173,6 +180,37 @@ CASES = [
         ["trajectory.radius = 0.0 is not allowed: a number in (0, 1] (m)"],
     ),
     (["payload.step_time=-1"], 2, ["payload.step_time = -1.0", "[0, 10000] (s)"]),
+    # Issue 26: every mismatch and friction key has a physical range ...
+    (
+        ["mismatch=calibration", "mismatch.link_length_error=0.5"],
+        2,
+        ["mismatch.link_length_error = 0.5 is not allowed: a number in [-0.02, 0.02] (m)"],
+    ),
+    (
+        ["mismatch=calibration", "mismatch.guide_angle_offsets=[1,0,0]"],
+        2,
+        ["mismatch.guide_angle_offsets = [1.0, 0.0, 0.0]", "each a number in [-0.1, 0.1]"],
+    ),
+    (
+        ["friction=lugre", "friction.sigma_0=[1e300,1e5,1e5]"],
+        2,
+        ["friction.sigma_0 = [1e+300, 100000.0, 100000.0]", "each a number in (0, 1e+09]"],
+    ),
+    # ... one number for a per-leg list is refused in plain words, with the list to write ...
+    (
+        ["friction=coulomb", "friction.coulomb=10"],
+        2,
+        [
+            "friction.coulomb = 10 is not allowed: a list of 3 finite numbers (one per leg, N), "
+            "not one value; the same on each: friction.coulomb=[10,10,10]"
+        ],
+    ),
+    # ... and a sweep's report never leaves report.out_root (refused before its first job).
+    (
+        ["--multirun", "controller=as,pd", "report.name=../../x"],
+        2,
+        ["report.name = '../../x' is not allowed: one folder name", "inside report.out_root"],
+    ),
 ]
 
 
@@ -187,6 +225,7 @@ def test_bad_input_is_a_clear_error(cli, overrides, code, fragments):
         assert fragment in message, (fragment, message)
     assert "Traceback" not in message
     assert "To append to your config" not in message  # Hydra's advice to bypass the schema
+    assert "ListConfig" not in message  # OmegaConf's words, not the user's
     outputs = cli.cwd / "outputs"
     assert not list(outputs.rglob("metrics.json")) and not list(outputs.rglob("*.parquet"))
     assert not list(outputs.rglob("*.png"))

@@ -66,7 +66,10 @@ def test_python_api_runs_the_same_experiment(cli):
 
 def test_help_lists_groups_and_cfg_job_prints_the_config(cli):
     help_text = cli("--help").stdout
-    assert "controller: adaptive, adaptive_matched, as, pd" in help_text
+    assert (
+        "controller: adaptive, adaptive_matched, as, as_diagonal, contouring, "
+        "contouring_diagonal, cross_coupled, cross_coupled_diagonal, pd" in help_text
+    )
     assert "estimator: composite, gradient, none, oracle" in help_text
     job = cli("--cfg", "job", "controller=pd")
     assert job.returncode == 0 and "name: pd" in job.stdout and "K_p: 200000.0" in job.stdout
@@ -86,6 +89,11 @@ def test_shell_completion_completes_groups_and_keys(cli):
         "controller=adaptive",
         "controller=adaptive_matched",
         "controller=as",
+        "controller=as_diagonal",
+        "controller=contouring",
+        "controller=contouring_diagonal",
+        "controller=cross_coupled",
+        "controller=cross_coupled_diagonal",
         "controller=pd",
     ]
     env["COMP_LINE"] = "prr-run controller=pd controller.K"
@@ -106,7 +114,10 @@ def test_user_config_dir_adds_options(cli, tmp_path):
     assert refused.returncode == 2
     assert "controller.K_p is not a key of ControllerConfig" in refused.stderr
     assert "config file controller/no_schema.yaml" in refused.stderr
-    assert "/schema/controller/<as|adaptive|adaptive_matched|pd>@_here_" in refused.stderr
+    schemas = "as|adaptive|adaptive_matched|pd|as_diagonal|cross_coupled|cross_coupled_diagonal"
+    assert f"/schema/controller/<{schemas}|contouring|contouring_diagonal>@_here_" in (
+        refused.stderr
+    )
     process = cli(
         "--config-dir", str(tmp_path / "my_conf"), "controller=soft_pd", "output.figures=false"
     )

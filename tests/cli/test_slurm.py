@@ -158,19 +158,24 @@ def test_study_runs_as_a_slurm_array_with_progress_failures_and_report(slurm_clu
     assert "| job_failed |" in report.split("## Failed and unfinished runs", 1)[1]
 
 
-def test_resume_after_scancel_submits_only_the_cancelled_job(slurm_cluster, tmp_path):
-    overrides = [
+def _one_at_a_time(tmp_path: Path, report: str) -> list[str]:
+    """A two-job sweep (A-S, PD) that SLURM runs one task at a time, without a warm-up job."""
+    return [
         "--multirun",
         *FAST,
-        # One job at a time, no warm-up job: task 1 waits while task 0 runs, and is cancelled.
         "hydra.launcher.array_parallelism=1",
         "hydra.launcher.warm_cache=false",
         "controller=as,pd",
         *SHORT,
         f"hydra.sweep.dir={tmp_path}/sweep",
         f"report.out_root={tmp_path}/reports",
-        "report.name=cut",
+        f"report.name={report}",
     ]
+
+
+def test_resume_after_scancel_submits_only_the_cancelled_job(slurm_cluster, tmp_path):
+    # One job at a time, no warm-up job: task 1 waits while task 0 runs, and is cancelled.
+    overrides = _one_at_a_time(tmp_path, "cut")
     stderr = (tmp_path / "stderr.txt").open("w")
     sweep_run = subprocess.Popen(
         [str(BIN / "prr-run"), *overrides],
@@ -210,6 +215,42 @@ def test_resume_after_scancel_submits_only_the_cancelled_job(slurm_cluster, tmp_
     assert _metrics(sweep / "1")["controller"] == "pd"
     assert not (sweep / "1" / "job_failure.json").exists()
     assert "2 runs, 2 completed." in (tmp_path / "reports" / "cut" / "report.md").read_text()
+
+
+@pytest.mark.skipif(
+    os.environ.get("PRR_TEST_SLURM_RESTART") != "1",
+    reason="stops and starts the machine's SLURM controller, which other runs may be using; "
+    "opt-in (PRR_TEST_SLURM_RESTART=1): tried once on the one-node cluster, its array task "
+    "was still running 9 minutes after the restart (not yet understood)",
+)
+def test_a_controller_restarted_mid_sweep_leaves_the_sweep_recoverable(slurm_cluster, tmp_path):
+    """Issue 26, item 7: ``slurm-local.sh stop`` then ``start`` while the array runs. The
+    submitting side keeps asking squeue (an unanswered poll is tried again); whatever it then
+    records, ``resume=true`` completes the sweep without running a finished job again."""
+    overrides = _one_at_a_time(tmp_path, "restarted")
+    sweep_run = subprocess.Popen(
+        [str(BIN / "prr-run"), *overrides],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    for line in sweep_run.stdout:
+        if "as SLURM array" in line:
+            assert _script("stop").returncode == 0
+            restarted = _script("start")
+            assert restarted.returncode == 0, restarted.stderr
+            break
+    _, err = sweep_run.communicate(timeout=600)
+    assert "Traceback" not in err
+    sweep = tmp_path / "sweep"
+    before = {path.parent.name: path.stat().st_mtime_ns for path in sweep.glob("*/metrics.json")}
+    resumed = run_cli([*overrides, "resume=true"], cwd=tmp_path, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    assert {_metrics(sweep / job)["status"] for job in ("0", "1")} == {"completed"}
+    for job, stamp in before.items():
+        assert (sweep / job / "metrics.json").stat().st_mtime_ns == stamp
+    assert "2 runs, 2 completed." in (tmp_path / "reports" / "restarted" / "report.md").read_text()
 
 
 def test_tune_workers_share_one_sqlite_study(slurm_cluster, tmp_path):

@@ -68,7 +68,7 @@ def test_command_shows_a_progress_bar_and_how_to_rerun_the_best(tmp_path, capsys
     [
         (["sim.replicate=3"], "condition #0 (sim.replicate=3) is not allowed: sim.replicate is"),
         (["--objective", "speed"], "objective = 'speed' is not allowed; allowed: ['x_err_max_mm'"),
-        (["--trials", "0"], "--trials = 0 is not allowed: at least 1"),
+        (["--trials", "0"], "argument --trials: 0 is not allowed: an integer in [1, 1000000]"),
         (["--slurm-workers", "2", "--experiment", "paper_rates"], "--slurm-workers is not allowed"),
         (
             ["--experiment", "paper_rates", "--condition", "payload=none"],

@@ -1,9 +1,11 @@
-"""conf/ works from a non-editable wheel installed in a fresh venv, run from elsewhere."""
+"""conf/ works from a non-editable wheel installed in a fresh venv, run from elsewhere; the
+wheel carries every file of conf/ and its build says nothing a user cannot act on."""
 
 import json
 import site
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -16,23 +18,22 @@ ROOT = Path(__file__).resolve().parents[2]
 @pytest.mark.slow
 def test_wheel_in_a_fresh_venv(tmp_path):
     wheels = tmp_path / "wheels"
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pip",
-            "wheel",
-            "--quiet",
-            "--no-deps",
-            "-w",
-            str(wheels),
-            str(ROOT),
-        ],
+    build = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-w", str(wheels), str(ROOT)],
         check=True,
         capture_output=True,
+        text=True,
         timeout=600,
     )
+    # setuptools warned once for every conf/ folder that pyproject.toml did not declare.
+    assert "BuildBackendWarning" not in build.stdout + build.stderr, build.stderr
     wheel = next(wheels.glob("prr_experiments-*.whl"))
+    shipped = set(zipfile.ZipFile(wheel).namelist())
+    conf = ROOT / "conf"
+    files = [path for path in conf.rglob("*") if path.is_file() and "__pycache__" not in path.parts]
+    assert len(files) > 80
+    missing = [p for p in files if f"prr_experiments/conf/{p.relative_to(conf)}" not in shipped]
+    assert not missing, missing
     venv = tmp_path / "fresh"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=300)
     python = venv / "bin" / "python"

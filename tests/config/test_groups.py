@@ -46,7 +46,18 @@ from prr_experiments.sim.settings import PayloadSettings, SensorSettings, SimSet
 CONF = Path(str(resources.files("prr_experiments.conf")))
 #: Keys that allow less in the config than in the settings they are: a drawn model error may
 #: leave what a user may type, and the lag option's zero time constant would be no lag.
+#: Issue 26: every mismatch and friction key typed within a physical range.
 NARROWED = {("actuator", "time_constant"), ("mismatch", "link_length_error")}
+NARROWED |= {
+    ("mismatch", key)
+    for key in ("guide_angle_offsets", "platform_joint_errors")
+    + ("angle_spread", "length_spread", "joint_spread")
+}
+NARROWED |= {
+    ("friction", key)
+    for key in ("coulomb", "static", "stribeck_velocity", "coulomb_velocity", "viscous")
+    + ("sigma_0", "sigma_1", "sigma_2")
+}
 #: The settings dataclass each schema's ``setting`` keys are fields of.
 SETTINGS = {
     payload.PayloadConfig: PayloadSettings,
@@ -103,8 +114,11 @@ def test_every_key_of_a_built_option_reaches_its_object():
     drop it; the exceptions are the keys a builder derives its arguments from."""
     for group, _, schema in _schemas():
         for path, item in _fields(schema):
-            derived = group.name == "robot" or (
-                group.name == "mismatch" and item.name in PARAMETER_NAMES
+            derived = (
+                group.name == "robot"
+                or (group.name == "mismatch" and item.name in PARAMETER_NAMES)
+                # contouring's base picks the factory its base keys go to
+                or (group.name == "controller" and item.name == "base")
             )
             if item.name != "name" and not derived:
                 assert SOURCE in item.metadata, (schema.__name__, path)
@@ -157,7 +171,12 @@ def test_a_key_read_from_a_settings_field_has_that_fields_spec():
     for group, schema, item, settings, source in keys:
         ours, theirs = item.metadata[ALLOWED], source.metadata[ALLOWED]
         if (group, item.name) in NARROWED:
-            assert isinstance(ours, Number) and ours != theirs and ours.unit == theirs.unit
+            assert ours != theirs and type(ours) is type(theirs)
+            if isinstance(ours, Number):
+                assert ours.unit == theirs.unit
+            else:  # a list: each entry narrowed, the same list
+                assert isinstance(ours, Numbers) and ours.shape == theirs.shape
+                assert ours.what == theirs.what and ours.each.high is not None
         else:
             assert ours is theirs, (schema.__name__, item.name, settings.__name__)
     assert len(keys) > 50
@@ -262,6 +281,18 @@ CONDITIONS = [
         "a coulomb_i entry in estimator.estimated",
         ["estimator.estimated=[coulomb_1]"],
     ),
+    (
+        ["controller=contouring"],
+        "controller.K_p=3e5",
+        "controller.base = 'pd'",
+        ["controller.base=pd"],
+    ),
+    (
+        ["controller=contouring", "controller.base=pd"],
+        "controller.Lambda=2",
+        "controller.base = 'adaptive'",
+        ["controller.base=adaptive"],
+    ),
 ]
 
 
@@ -290,4 +321,6 @@ def test_every_applies_condition_is_exercised():
     siblings = {"sim.atol", "sim.max_step", "mismatch.spread", "mismatch.angle_spread"}
     siblings |= {"mismatch.length_spread", "mismatch.seed", "estimator.filter_rate"}
     siblings |= {"estimator.gain_bound_ratio", "estimator.estimated", "estimator.initial_gain"}
+    # contouring's other base keys, each under the same condition as K_p or Lambda
+    siblings |= {"controller.K_d", "controller.feedforward", "controller.K_r", "controller.K_e"}
     assert declared == tried | siblings

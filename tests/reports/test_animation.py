@@ -29,7 +29,7 @@ def test_links_join_sliders_on_their_guides_to_the_platform_joints(pose):
     geometry = robot.geometry_record
     # Every link has the link length, and every slider is on its guide.
     lengths = np.linalg.norm(points.joints - points.sliders, axis=1)
-    np.testing.assert_allclose(lengths, geometry.link_length, rtol=1e-9)
+    np.testing.assert_allclose(lengths, geometry.link_lengths, rtol=1e-9)
     offsets = points.sliders - geometry.guide_points
     cross = (
         offsets[:, 0] * geometry.guide_directions[:, 1]

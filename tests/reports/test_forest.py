@@ -5,14 +5,18 @@ import numpy as np
 import pandas as pd
 import pytest
 from matplotlib.container import ErrorbarContainer
+from matplotlib.text import Text
+from PIL import Image
 
 from prr_experiments.reports.forest import (
+    COLUMNS,
     CONDITION,
     DIFFERS_COLOUR,
     forest_axes,
     plot_forest,
     with_condition_label,
 )
+from prr_experiments.reports.render import FIGURE_FONT_PT, displayed_points
 
 CONDITIONS = ["nominal", "step leg 1", "lugre unequal", "delay 1 sample"]
 
@@ -116,4 +120,40 @@ def test_draws_what_ratio_summary_computes(tmp_path):
     (segment,) = drawn["disturbance.name=step"].lines[2][0].get_segments()
     assert np.allclose(segment[:, 0], [step["ci_low"], step["ci_high"]])
     assert drawn["disturbance.name=single"].has_xerr is False  # one pair: no interval
+    plt.close(figure)
+
+
+def test_labels_are_at_least_9_pt_at_the_pages_width(tmp_path):
+    # Six panels (two rows) of long condition labels: the PNG as written, shown on the page
+    # (shrunk to its width when wider), has every label at 9 pt or more.
+    long = [f"multisine_noise_leg{i}_unequal_lugre" for i in range(24)]
+    panels = {
+        f"cross_coupled_tuned / diagonal {i}": _summary(
+            [(label, 0.9, 0.8, 1.0, i % 2 == 0) for label in long]
+        )
+        for i in range(6)
+    }
+    plot_forest(panels, long, tmp_path, "wide.png", "position_err_rms_mm")
+    with Image.open(tmp_path / "wide.png") as image:
+        width, dpi = image.size[0], image.info["dpi"][0]
+    assert displayed_points(FIGURE_FONT_PT, width, dpi) >= 9.0
+    figure = plt.figure(figsize=(8, 12))
+    axes = forest_axes(figure, panels, long)
+    sizes = {t.get_fontsize() for t in figure.findobj(Text) if t.get_text()}
+    assert min(sizes) >= FIGURE_FONT_PT
+    assert len({ax.get_position().y0 for ax in axes}) == len(panels) // COLUMNS
+    plt.close(figure)
+
+
+def test_an_interval_narrower_than_its_point_still_shows():
+    # A zero-width interval: its bar and caps are drawn over the point, at the median.
+    figure = plt.figure()
+    (ax,) = forest_axes(
+        figure, {"A / B": _summary([("nominal", 0.9, 0.9, 0.9, False)])}, ["nominal"]
+    )
+    (drawn,) = _bars(ax)
+    point, caps, bars = drawn.lines
+    assert caps and all(cap.get_zorder() > point.get_zorder() for cap in caps)
+    assert all(bar.get_zorder() > point.get_zorder() for bar in bars)
+    assert all(np.allclose(cap.get_xdata(), 0.9) for cap in caps)
     plt.close(figure)

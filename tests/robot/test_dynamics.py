@@ -1,5 +1,5 @@
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from prr_experiments.robot import PRRRobot, RobotParameters
@@ -63,8 +63,8 @@ def test_regressor_times_theta_is_inverse_dynamics(robot: PRRRobot):
     ),
     seed=st.integers(0, 2**32 - 1),
 )
-def test_regressor_identities_on_random_states(robot, pose, pose_rate, pose_accel, seed):
-    _check_regressor_identities(robot, pose, pose_rate, pose_accel, np.random.default_rng(seed))
+def test_regressor_identities_on_random_states(any_robot, pose, pose_rate, pose_accel, seed):
+    _check_regressor_identities(any_robot, pose, pose_rate, pose_accel, np.random.default_rng(seed))
 
 
 def _check_inertia_properties(robot, pose, pose_rate):
@@ -96,13 +96,13 @@ def test_inertia_properties_on_random_states(robot, pose, pose_rate):
     _check_inertia_properties(robot, pose, pose_rate)
 
 
-def test_mass_matrix_matches_kinetic_energy_of_independent_bodies(robot: PRRRobot):
+def test_mass_matrix_matches_kinetic_energy_of_independent_bodies(any_robot: PRRRobot):
     """``X_dot^T M X_dot / 2`` equals the energy summed body by body from finite differences."""
-    parameters = robot.parameters
+    parameters = any_robot.parameters
     step = 1e-7
 
     def positions(p):
-        return body_positions(robot.geometry, p, robot.inverse_kinematics(p, check=False))
+        return body_positions(any_robot.geometry, p, any_robot.inverse_kinematics(p, check=False))
 
     ahead, behind = positions(POSE + step * RATE), positions(POSE - step * RATE)
     slider_rate = (ahead[0] - behind[0]) / (2 * step)
@@ -115,7 +115,7 @@ def test_mass_matrix_matches_kinetic_energy_of_independent_bodies(robot: PRRRobo
         + parameters.link_inertia * np.sum(spin**2)
         + parameters.slider_effective_mass * np.sum(slider_rate**2)
     )
-    np.testing.assert_allclose(robot.kinetic_energy(POSE, RATE), energy, rtol=1e-7)
+    np.testing.assert_allclose(any_robot.kinetic_energy(POSE, RATE), energy, rtol=1e-7)
 
 
 def test_prediction_regressors(robot: PRRRobot):
@@ -185,20 +185,24 @@ def test_friction_dissipates_energy():
 
 @settings(max_examples=40, deadline=None)
 @given(pose=workspace_poses(), pose_rate=pose_rates(), seed=st.integers(0, 2**32 - 1))
-def test_fused_plant_terms_equal_the_inertia_basis(robot, pose, pose_rate, seed):
+@example(pose=np.array([0.0, 0.0, 0.3]), pose_rate=np.array([2e-158, 0.0, 0.0]), seed=7)
+def test_fused_plant_terms_equal_the_inertia_basis(any_robot, pose, pose_rate, seed):
     """The plant's one-pass ``M`` and ``N X_dot`` are the basis sums contracted with theta."""
-    theta = robot.theta * np.random.default_rng(seed).uniform(0.5, 2.0, size=6)
+    theta = any_robot.theta * np.random.default_rng(seed).uniform(0.5, 2.0, size=6)
     terms = new_state_terms()
-    status, _, _ = state_terms_into(robot.geometry_record, pose, pose_rate, terms)
+    status, _, _ = state_terms_into(any_robot.geometry_record, pose, pose_rate, terms)
     assert status == 0
     mass_reference = np.tensordot(theta[:5], terms.mass_basis, axes=1)
     bias_reference = np.tensordot(theta[:5], terms.bias_basis, axes=1) @ pose_rate
     jac, mass, bias = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
-    assert mass_and_bias_into(robot.geometry_record, theta, pose, pose_rate, jac, mass, bias) == 0
+    assert (
+        mass_and_bias_into(any_robot.geometry_record, theta, pose, pose_rate, jac, mass, bias) == 0
+    )
     np.testing.assert_allclose(jac, terms.jacobian, rtol=1e-13, atol=1e-12)
     scale = np.abs(mass_reference).max()
     np.testing.assert_allclose(mass, mass_reference, rtol=1e-12, atol=1e-13 * scale)
     bias_scale = np.abs(np.tensordot(theta[:5], np.abs(terms.bias_basis), axes=1)).max()
-    np.testing.assert_allclose(
-        bias, bias_reference, rtol=1e-11, atol=1e-12 * bias_scale * np.abs(pose_rate).max()
-    )
+    # The bias is quadratic in X_dot: at rates near 1e-158 its terms are subnormal floats, which
+    # carry no relative precision, so the tolerance never goes below the smallest normal float.
+    bias_tolerance = max(1e-12 * bias_scale * np.abs(pose_rate).max(), np.finfo(float).tiny)
+    np.testing.assert_allclose(bias, bias_reference, rtol=1e-11, atol=bias_tolerance)

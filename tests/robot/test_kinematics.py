@@ -28,12 +28,12 @@ def test_spec_known_answers(robot: PRRRobot):
     )
 
 
-def test_inverse_kinematics_closes_every_loop(robot: PRRRobot):
+def test_inverse_kinematics_closes_every_loop(any_robot: PRRRobot):
     pose = np.array([0.011, -0.007, 35 * DEG])
-    q = robot.inverse_kinematics(pose)
-    sliders, joints, _, _ = body_positions(robot.geometry, pose, q)
+    q = any_robot.inverse_kinematics(pose)
+    sliders, joints, _, _ = body_positions(any_robot.geometry, pose, q)
     np.testing.assert_allclose(
-        np.linalg.norm(joints - sliders, axis=1), robot.link_length, rtol=1e-14
+        np.linalg.norm(joints - sliders, axis=1), any_robot.geometry.link_lengths, rtol=1e-14
     )
 
 
@@ -89,14 +89,14 @@ def _check_velocity_maps(robot, pose, pose_rate):
     )
 
 
-def test_closed_form_jacobians_match_finite_differences(robot: PRRRobot):
-    _check_velocity_maps(robot, np.array([0.02, 0.01, 60 * DEG]), np.array([0.7, -0.4, 30.0]))
+def test_closed_form_jacobians_match_finite_differences(any_robot: PRRRobot):
+    _check_velocity_maps(any_robot, np.array([0.02, 0.01, 60 * DEG]), np.array([0.7, -0.4, 30.0]))
 
 
 @settings(max_examples=40, deadline=None)
 @given(pose=workspace_poses(), pose_rate=pose_rates())
-def test_closed_form_jacobians_on_random_poses(robot: PRRRobot, pose, pose_rate):
-    _check_velocity_maps(robot, pose, pose_rate)
+def test_closed_form_jacobians_on_random_poses(any_robot: PRRRobot, pose, pose_rate):
+    _check_velocity_maps(any_robot, pose, pose_rate)
 
 
 def test_forward_kinematics_inverts_inverse_kinematics_on_a_grid(robot: PRRRobot):
@@ -114,10 +114,10 @@ def test_forward_kinematics_inverts_inverse_kinematics_on_a_grid(robot: PRRRobot
 
 @settings(max_examples=60, deadline=None)
 @given(pose=workspace_poses())
-def test_forward_kinematics_on_random_poses(robot: PRRRobot, pose):
-    q = robot.inverse_kinematics(pose)
+def test_forward_kinematics_on_random_poses(any_robot: PRRRobot, pose):
+    q = any_robot.inverse_kinematics(pose)
     np.testing.assert_allclose(
-        robot.forward_kinematics(q, pose + [0.003, -0.002, 0.05]), pose, atol=1e-10
+        any_robot.forward_kinematics(q, pose + [0.003, -0.002, 0.05]), pose, atol=1e-10
     )
 
 

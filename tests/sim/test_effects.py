@@ -21,7 +21,7 @@ from prr_experiments.sim.effects import (
     friction_model,
 )
 from prr_experiments.sim.plant_dynamics import friction_into
-from prr_experiments.sim.setup import payload_schedule, plant_model
+from prr_experiments.sim.run_records import payload_schedule, plant_model
 from prr_experiments.sim.stepped_plants import ModelPlant
 
 PERIOD = 1e-4
@@ -355,7 +355,7 @@ def test_random_effects_with_equal_seeds_are_independent(robot):
         actuator=ActuatorSettings(torque_noise=1.0),
     )
     plant = _plant(robot, effects, n)
-    from prr_experiments.sim.setup import sensor_model
+    from prr_experiments.sim.run_records import sensor_model
 
     sensor = sensor_model(SimSettings(sensor=SensorSettings(position_noise=1e-3)), robot, n)
     streams = [

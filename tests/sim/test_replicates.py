@@ -1,6 +1,9 @@
-"""Replicated runs: every random effect seeded ``s .. s+N-1``, run in one compiled call."""
+"""Replicated runs: every random effect seeded ``s .. s+N-1``, one after another or on threads."""
 
 from __future__ import annotations
+
+import subprocess
+import sys
 
 import numpy as np
 import pandas as pd
@@ -114,3 +117,15 @@ def test_threads_outside_their_range_are_refused(threads):
     allowed = r"sim.threads = .* is not allowed: an integer in \[1, 256\]"
     with pytest.raises(ValueError, match=allowed):
         SimSettings(threads=threads)
+
+
+def test_a_run_on_one_thread_compiles_no_replicate_loop():
+    # A child process: this one may have compiled the threaded loop in another test.
+    code = (
+        "from prr_experiments.experiment import load_config, run_experiment\n"
+        "from prr_experiments.sim import loop\n"
+        "run_experiment(load_config(['sim.replicates=2', 'sim.duration=0.002']))\n"
+        "print(len(loop.run_closed_loop.signatures), len(loop.run_replicates_parallel.signatures))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["1", "0"]

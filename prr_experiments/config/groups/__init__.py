@@ -10,8 +10,10 @@ from prr_experiments.config.groups import (
     friction,
     mismatch,
     payload,
+    population,
     robot,
     sim,
+    tracking,
     trajectory,
 )
 from prr_experiments.config.registry import Group
@@ -28,4 +30,6 @@ GROUPS: tuple[Group, ...] = (
     disturbance.GROUP,
     actuator.GROUP,
     mismatch.GROUP,
+    population.GROUP,
+    tracking.GROUP,
 )

@@ -14,8 +14,10 @@ from prr_experiments.config.groups.estimator import EstimatorConfig
 from prr_experiments.config.groups.friction import FrictionConfig
 from prr_experiments.config.groups.mismatch import MismatchConfig
 from prr_experiments.config.groups.payload import PayloadConfig
+from prr_experiments.config.groups.population import PopulationConfig
 from prr_experiments.config.groups.robot import RobotConfig
 from prr_experiments.config.groups.sim import SimConfig
+from prr_experiments.config.groups.tracking import TrackingConfig
 from prr_experiments.config.groups.trajectory import TrajectoryConfig
 
 
@@ -61,6 +63,8 @@ class ExperimentConfig:
     disturbance: DisturbanceConfig = MISSING
     actuator: ActuatorConfig = MISSING
     mismatch: MismatchConfig = MISSING
+    population: PopulationConfig = MISSING
+    tracking: TrackingConfig = MISSING  # an experiment tracker each run is also logged to
     output: OutputConfig = field(default_factory=OutputConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
     study: StudyConfig = field(default_factory=StudyConfig)

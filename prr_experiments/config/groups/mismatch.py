@@ -17,6 +17,10 @@ from prr_experiments.robot import PARAMETER_NAMES
 #: A factor as typed: at most 100 (a drawn one may exceed it).
 _TYPED_FACTOR = replace(FACTOR, high=100.0)
 _RANDOM = when("random", True)
+#: What a typed calibration error may be (rad; m): larger ones are not a calibration error but
+#: another robot, whose model the controller cannot follow from t = 0 (fk_failed).
+_ANGLE = 0.1
+_LENGTH = 0.02
 
 
 @dataclass
@@ -53,15 +57,21 @@ class CalibrationMismatchConfig(MismatchConfig):
     """The controller's geometry off by calibration errors."""
 
     name: str = "calibration"
-    guide_angle_offsets: list[float] = setting(ModelError, "guide_angle_offsets")  # rad each
-    # m, added to L (a typed one within 1 m)
-    link_length_error: float = setting(ModelError, "link_length_error", low=-1.0, high=1.0)
-    platform_joint_errors: list[Any] = setting(ModelError, "platform_joint_errors")  # m, 3 x 2
+    # rad each: within 0.1 rad (5.7 deg), far beyond a calibration error
+    guide_angle_offsets: list[float] = setting(
+        ModelError, "guide_angle_offsets", low=-_ANGLE, high=_ANGLE
+    )
+    # m, added to L: within 2 cm (a tenth of the paper's 0.2 m link)
+    link_length_error: float = setting(ModelError, "link_length_error", low=-_LENGTH, high=_LENGTH)
+    # m, 3 x 2, each within 2 cm
+    platform_joint_errors: list[Any] = setting(
+        ModelError, "platform_joint_errors", low=-_LENGTH, high=_LENGTH
+    )
     # Add uniform errors within the spreads, per replicate.
     random: bool = setting(ModelError, "random")
-    angle_spread: float = setting(ModelError, "angle_spread", applies=_RANDOM)  # rad
-    length_spread: float = setting(ModelError, "length_spread", applies=_RANDOM)  # m
-    joint_spread: float = setting(ModelError, "joint_spread", applies=_RANDOM)  # m
+    angle_spread: float = setting(ModelError, "angle_spread", applies=_RANDOM, high=_ANGLE)  # rad
+    length_spread: float = setting(ModelError, "length_spread", applies=_RANDOM, high=_LENGTH)  # m
+    joint_spread: float = setting(ModelError, "joint_spread", applies=_RANDOM, high=_LENGTH)  # m
     seed: int = setting(ModelError, "seed", applies=_RANDOM)
 
 

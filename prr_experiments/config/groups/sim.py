@@ -48,9 +48,11 @@ class SimConfig:
     divergence_speed: float = setting(SimSettings, "divergence_speed")  # m/s
     plant: str = setting(SimSettings, "plant")  # model (ours) | mujoco (optional extra)
     initial_offset: list[float] = setting(SimSettings, "initial_offset")  # m, m, rad
-    # Runs with seeds s .. s+N-1 of every random effect, and the threads running them at once
-    # (1 under joblib/SLURM).
+    # Runs with seeds s+r of every random effect, r = first_replicate .. first_replicate+N-1
+    # (sim.first_replicate=17 sim.replicates=1 reruns replicate 17 alone), and the threads
+    # running them at once (1 under joblib/SLURM).
     replicates: int = setting(SimSettings, "replicates")
+    first_replicate: int = setting(SimSettings, "first_replicate")
     threads: int = setting(SimSettings, "threads")
     rtol: float = setting(SimSettings, "rtol", applies=_SCIPY)
     atol: float = setting(SimSettings, "atol", applies=_SCIPY)

@@ -8,4 +8,10 @@ compiled ``feedback`` registered with :func:`~prr_experiments.control.registry.r
 and its factory. Importing this package registers every law: one line each below.
 """
 
-from prr_experiments.control.laws import as_lyapunov, as_printed, pd  # noqa: F401
+from prr_experiments.control.laws import (  # noqa: F401
+    as_lyapunov,  # the A-S variant whose Lyapunov argument holds
+    as_printed,  # A-S as printed; plain adaptive and gain-matched adaptive (Gamma = 0)
+    contouring,  # Koren's contouring correction on plain adaptive or PD
+    cross_coupled,  # Sun's leg cross-coupling in the adaptive law
+    pd,  # joint-space PD
+)

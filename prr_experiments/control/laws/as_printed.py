@@ -92,14 +92,23 @@ def filtered_acceleration(law, memory, period, first, q_dot):
 @register_law(PrintedASLaw)
 @jit(inline=True)
 def feedback(params, state, reference, motion, signals):
-    """The printed A-S law's slider forces (N, (3,))."""
-    law = params.law
+    """The printed A-S law's slider forces (N, (3,)): :func:`printed_force` of ``params.law``."""
+    return printed_force(params.law, state.law, params, state, reference, motion, signals)
+
+
+@jit(inline=True)
+def printed_force(law, memory, params, state, reference, motion, signals):
+    """The slider forces (N, (3,)) of the printed A-S law ``law`` with its ``memory``.
+
+    The law is an argument so that a law built on plain adaptive control (``contouring.py``)
+    can run it.
+    """
     gains = law.gains
     eps = synchronization_error_into(gains.K_C, motion, signals)
     accel = motion.q_d_ddot
     if law.acceleration_estimate == AccelerationEstimate.FILTERED_DIFFERENCE:
         first = state.samples[0] == 0
-        accel = filtered_acceleration(law, state.law, params.period, first, motion.q_dot)
+        accel = filtered_acceleration(law, memory, params.period, first, motion.q_dot)
     rate, pose_accel = reference.rate, reference.accel
     jac, jac_rate = motion.jacobian, motion.jacobian_rate
     out = np.empty((3, 3))  # one allocation for the three results

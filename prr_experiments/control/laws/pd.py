@@ -36,9 +36,17 @@ class PDMemory(NamedTuple):
 @register_law(PDLaw)
 @jit(inline=True)
 def feedback(params, state, reference, motion, signals):
-    """Slider forces of joint-space PD; ``e*`` is logged as ``e``, ``r`` as 0 and ``eps`` with
-    ``K_C = 1`` (its definition)."""
-    law = params.law
+    """Slider forces of joint-space PD (N, (3,)): :func:`pd_force` of ``params.law``."""
+    return pd_force(params.law, state.law, params, state, reference, motion, signals)
+
+
+@jit(inline=True)
+def pd_force(law, memory, params, state, reference, motion, signals):
+    """Slider forces of the PD law ``law`` (N, (3,)); ``memory`` is its (empty) memory.
+
+    ``e*`` is logged as ``e``, ``r`` as 0 and ``eps`` with ``K_C = 1`` (its definition). The
+    law is an argument so that a law built on PD (``contouring.py``) can run it.
+    """
     tracking, tracking_rate = motion.tracking, motion.tracking_rate
     for leg in range(3):
         signals.synchronization_error[leg] = motion.q_dot[leg] - motion.desired_rate_mapped[leg]

@@ -42,7 +42,7 @@ def build_mjcf(
     """MJCF text of ``robot`` (plus a payload at the platform centroid)."""
     parameters = robot.parameters
     geometry = robot.geometry
-    length = geometry.link_length
+    lengths = geometry.link_lengths
     platform_mass = parameters.platform_mass + payload_mass
     platform_inertia = parameters.platform_inertia + payload_inertia
     armature = parameters.motor_inertia * parameters.transmission_ratio**2
@@ -69,6 +69,7 @@ def build_mjcf(
     for leg in range(3):
         point = geometry.guide_points[leg]
         direction = geometry.guide_directions[leg]
+        length = lengths[leg]
         lines += [
             f'    <body name="slider{leg + 1}" pos="{_vector([*point, 0.0])}">',
             f'      <joint name="slider{leg + 1}" type="slide" axis="{_vector([*direction, 0.0])}" '

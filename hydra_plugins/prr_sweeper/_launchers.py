@@ -1,0 +1,146 @@
+"""Hydra's basic and joblib launchers with ``prr-run``'s job runner: the same launch (log
+lines, job ids, joblib's keys), each job composed by the sweep's precomposed loader and run by
+:func:`~._job.execute_sweep_job`.
+
+``hydra/launcher=basic`` (the default) and ``hydra/launcher=joblib`` select Hydra's launchers;
+:class:`~.sweeper.PrrSweeper` runs their jobs through these (:func:`lean_launcher`).
+"""
+
+import logging
+import os
+import pickle
+import tempfile
+from pathlib import Path
+
+import cloudpickle
+from hydra._internal.core_plugins.basic_launcher import BasicLauncher
+from hydra.core.singleton import Singleton
+from hydra.core.utils import JobReturn, configure_log, filter_overrides, setup_globals
+from hydra.plugins.launcher import Launcher
+from hydra.types import HydraContext, TaskFunction
+from hydra_plugins.hydra_joblib_launcher._core import process_joblib_cfg
+from hydra_plugins.hydra_joblib_launcher.joblib_launcher import JoblibLauncher
+from joblib.externals.loky.process_executor import TerminatedWorkerError
+from omegaconf import DictConfig
+
+from hydra_plugins.prr_sweeper._job import execute_sweep_job
+
+log = logging.getLogger(__name__)
+
+
+class WorkerLost(RuntimeError):
+    """A joblib worker process ended abruptly (``kill -9``, out of memory): the jobs that
+    were running are lost, and joblib starts no more of the launch's jobs."""
+
+
+class PrrBasicLauncher(BasicLauncher):
+    """Hydra's basic launcher (``BasicLauncher.launch``), with prr-run's job runner."""
+
+    def launch(self, job_overrides, initial_job_idx: int) -> list[JobReturn]:
+        setup_globals()
+        assert self.hydra_context is not None and self.config is not None
+        configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
+        Path(str(self.config.hydra.sweep.dir)).mkdir(parents=True, exist_ok=True)
+        log.info(f"Launching {len(job_overrides)} jobs locally")
+        runs = []
+        for index, overrides in enumerate(job_overrides, start=initial_job_idx):
+            log.info(f"\t#{index} : {' '.join(filter_overrides(overrides))}")
+            runs.append(
+                execute_sweep_job(
+                    index, list(overrides), self.hydra_context, self.config, self.task_function
+                )
+            )
+            configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
+        return runs
+
+
+def joblib_id(config: DictConfig, index: int) -> str:
+    """The joblib launcher's job id: ``<job name>_<number>``."""
+    return f"{config.hydra.job.name}_{index}"
+
+
+class _SweepPayload:
+    """What every job of one joblib launch shares: its Hydra context (the group compositions
+    of all its jobs included), the sweep's config, the task and Hydra's singletons, pickled
+    once to a file that each worker reads once; a job carries only the file's path.
+
+    Hydra's joblib launcher sends them with every job: joblib pickles them again for each
+    batch of jobs (about 20 ms; a batch is one job of a study) in the one process that feeds
+    every worker, and pipes them over.
+    """
+
+    def __init__(self, folder: str, shared: tuple) -> None:
+        handle, self.path = tempfile.mkstemp(dir=folder, prefix="sweep-", suffix=".pkl")
+        with os.fdopen(handle, "wb") as file:
+            cloudpickle.dump(shared, file)
+
+
+#: This worker's unpickled payload of the launch it runs jobs of: path -> its objects.
+_RECEIVED: dict = {}
+
+
+def _execute_joblib_job(index: int, overrides: list, payload: _SweepPayload):
+    """One job in a joblib worker."""
+    if payload.path not in _RECEIVED:
+        _RECEIVED.clear()  # one launch at a time per worker: keep only the newest
+        with open(payload.path, "rb") as file:
+            _RECEIVED[payload.path] = pickle.load(file)
+    hydra_context, master_config, task_function, state = _RECEIVED[payload.path]
+    return execute_sweep_job(
+        index, overrides, hydra_context, master_config, task_function, joblib_id, state
+    )
+
+
+class PrrJoblibLauncher(JoblibLauncher):
+    """Hydra's joblib launcher (``hydra_joblib_launcher._core.launch``), with prr-run's job
+    runner, and what the jobs share handed to the workers once (:class:`_SweepPayload`)."""
+
+    def launch(self, job_overrides, initial_job_idx: int) -> list[JobReturn]:
+        from joblib import Parallel, delayed
+
+        setup_globals()
+        assert self.config is not None and self.hydra_context is not None
+        configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
+        sweep_dir = Path(str(self.config.hydra.sweep.dir))
+        sweep_dir.mkdir(parents=True, exist_ok=True)
+        # Joblib's backend is loky, as in Hydra's launcher (threads are not safe for Hydra).
+        joblib_cfg = self.joblib
+        joblib_cfg["backend"] = "loky"
+        process_joblib_cfg(joblib_cfg)
+        settings = ",".join(f"{key}={value}" for key, value in joblib_cfg.items())
+        log.info(f"Joblib.Parallel({settings}) is launching {len(job_overrides)} jobs")
+        log.info(f"Launching jobs, sweep output dir : {sweep_dir}")
+        for index, overrides in enumerate(job_overrides):
+            log.info(f"\t#{index} : {' '.join(filter_overrides(overrides))}")
+        shared = (self.hydra_context, self.config, self.task_function, Singleton.get_state())
+        with tempfile.TemporaryDirectory(prefix="prr-run-") as folder:
+            payload = _SweepPayload(folder, shared)
+            try:
+                runs = Parallel(**joblib_cfg)(
+                    delayed(_execute_joblib_job)(index, list(overrides), payload)
+                    for index, overrides in enumerate(job_overrides, start=initial_job_idx)
+                )
+            except TerminatedWorkerError as error:
+                raise WorkerLost(str(error).split(". ")[0]) from error
+        assert all(isinstance(run, JobReturn) for run in runs)
+        return runs
+
+
+def lean_launcher(
+    launcher: Launcher,
+    hydra_context: HydraContext,
+    task_function: TaskFunction,
+    config: DictConfig,
+) -> Launcher:
+    """``launcher``, or for Hydra's own basic and joblib launchers (exactly those classes)
+    their subclass here with the same settings, set up like it."""
+    # By name: Hydra's plugin scan executes plugin modules again, making new classes.
+    name = f"{type(launcher).__module__}.{type(launcher).__qualname__}"
+    if name == "hydra._internal.core_plugins.basic_launcher.BasicLauncher":
+        launcher = PrrBasicLauncher()
+    elif name == "hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher":
+        launcher = PrrJoblibLauncher(**launcher.joblib)
+    else:
+        return launcher
+    launcher.setup(hydra_context=hydra_context, task_function=task_function, config=config)
+    return launcher
