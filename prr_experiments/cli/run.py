@@ -31,6 +31,7 @@ from prr_experiments.io import write_figure, write_json, write_parquet
 from prr_experiments.metrics import objective_names
 from prr_experiments.overrides import COMPOSITION_ERRORS, check_overrides, explain
 from prr_experiments.published import TABLE_2, TABLE_2_SOURCE
+from prr_experiments.sim.interrupts import interruptible
 
 
 def register_plugins() -> None:
@@ -216,7 +217,8 @@ def hydra_main(cfg: DictConfig) -> float:
     OmegaConf.set_readonly(cfg, True)
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
     sweep_dir = Path(hydra_cfg.sweep.dir) if multirun else None
-    return run_job(cfg, Path(hydra_cfg.runtime.output_dir), multirun, sweep_dir)
+    with interruptible():  # a joblib worker's own process installs it here
+        return run_job(cfg, Path(hydra_cfg.runtime.output_dir), multirun, sweep_dir)
 
 
 #: Exit statuses: bad input; outputs that cannot be written; interrupted (128 + SIGINT).
@@ -251,7 +253,8 @@ def main() -> None:
     previous = os.environ.get("HYDRA_FULL_ERROR")
     os.environ["HYDRA_FULL_ERROR"] = "1"
     try:
-        hydra_main()
+        with interruptible():
+            hydra_main()
     except COMPOSITION_ERRORS as error:
         _fail(explain(error))
     except OSError as error:

@@ -33,6 +33,7 @@ import optuna
 from prr_experiments import options
 from prr_experiments.allowed import Integer, Number
 from prr_experiments.cli import tune_conditions
+from prr_experiments.sim.interrupts import interruptible
 from prr_experiments.tuning.conditions import ConditionError
 from prr_experiments.tuning.objective import trial_outcome
 from prr_experiments.tuning.record import TUNED_FILE, TunedFileError, read_tuned, write_tuned
@@ -260,8 +261,9 @@ def main(argv: list[str] | None = None) -> None:
         Path(args.storage.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     try:
-        spec = tune_conditions.spec_from(args, parser)
-        study = _run(args, spec)
+        with interruptible():
+            spec = tune_conditions.spec_from(args, parser)
+            study = _run(args, spec)
     except ConditionError as error:
         parser.exit(2, f"prr-tune: error: {error}\n")
     except KeyboardInterrupt:

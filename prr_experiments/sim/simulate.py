@@ -11,6 +11,7 @@ from prr_experiments.control.records import ControlStatus
 from prr_experiments.robot import PRRRobot
 from prr_experiments.sim import loop
 from prr_experiments.sim.effects import PlantEffects
+from prr_experiments.sim.interrupts import compiled_calls
 from prr_experiments.sim.records import LoopOutcome, RunStatus, new_run_log
 from prr_experiments.sim.replicates import Replicate
 from prr_experiments.sim.result import SimulationResult
@@ -92,21 +93,24 @@ def _run_one(setup: RunSetup, replicate: Replicate) -> SimulationResult:
     log = new_run_log(setup.times.size, replicate.params.theta_nominal.size)
     metadata = _metadata(setup)
     if _compiled(setup):
-        outcome = loop.run_closed_loop(
-            replicate.plant,
-            replicate.sensor,
-            replicate.params,
-            state,
-            setup.references,
-            setup.initial_state,
-            setup.substeps,
-            log,
-        )
+        with compiled_calls():
+            outcome = loop.run_closed_loop(
+                replicate.plant,
+                replicate.sensor,
+                replicate.params,
+                state,
+                setup.references,
+                setup.initial_state,
+                setup.substeps,
+                log,
+            )
     else:
         plant = make_plant(setup, replicate)
-        outcome = run_stepped_loop(
-            plant, replicate.plant, replicate.sensor, replicate.params, state, setup.references, log
-        )
+        with compiled_calls():
+            outcome = run_stepped_loop(
+                plant, replicate.plant, replicate.sensor, replicate.params, state,
+                setup.references, log,
+            )  # fmt: skip
         if hasattr(plant, "metadata"):
             metadata = plant.metadata(int(outcome.samples))
     return assemble_result(setup, outcome, log, metadata, replicate)
@@ -137,10 +141,11 @@ def execute_replicates(setup: RunSetup) -> list[SimulationResult]:
         states.append(replicate.controller.initial_state(setup.references.pose[0]))
         logs.append(new_run_log(setup.times.size, replicate.params.theta_nominal.size))
     numba.set_num_threads(threads)
-    outcomes = loop.run_replicates_parallel(
-        plants, sensors, params, states, setup.references, setup.initial_state,
-        setup.substeps, logs,
-    )  # fmt: skip
+    with compiled_calls():
+        outcomes = loop.run_replicates_parallel(
+            plants, sensors, params, states, setup.references, setup.initial_state,
+            setup.substeps, logs,
+        )  # fmt: skip
     return [
         assemble_result(setup, LoopOutcome(*row), log, _metadata(setup), replicate)
         for row, log, replicate in zip(outcomes.tolist(), logs, setup.replicates, strict=True)

@@ -21,6 +21,7 @@ from scipy.integrate import solve_ivp
 
 from prr_experiments.control.records import ControlStatus
 from prr_experiments.robot.kinematics import STATUS_OK
+from prr_experiments.sim.interrupts import raise_if_interrupted
 from prr_experiments.sim.loop import control_sample, joint_state_into, theta_at
 from prr_experiments.sim.plant_dynamics import (
     STATE_SIZE,
@@ -136,6 +137,7 @@ def run_stepped_loop(
     target = np.empty(3)
     padded = np.zeros(STATE_SIZE)  # plants without bristle states (MuJoCo) give (X, X_dot)
     for k in range(n):
+        raise_if_interrupted()  # a Ctrl-C waits for the end of a sample, never longer
         platform = plant.platform_state()
         padded[: len(platform)] = platform
         arguments = (

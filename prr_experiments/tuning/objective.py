@@ -18,6 +18,7 @@ from collections.abc import Sequence
 
 import optuna
 
+from prr_experiments.sim.interrupts import raise_if_interrupted
 from prr_experiments.tuning.composition import ComposedCondition
 from prr_experiments.tuning.normalization import mean_normalized_error, normalized_errors
 from prr_experiments.tuning.runs import (
@@ -94,6 +95,7 @@ class TrialObjective:
         self.simulation_s: dict[int, float] = {}
 
     def __call__(self, trial: optuna.Trial) -> float:
+        raise_if_interrupted()  # a Ctrl-C that a storage callback dropped ends it here
         gains = propose_gains(trial, self.controller, self.bounds)
         results: list[ConditionResult] = []
         self.simulation_s[trial.number] = 0.0
