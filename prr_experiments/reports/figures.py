@@ -91,7 +91,10 @@ def plot_against(
     axes[0].set_xlabel(label)
     axes[0].set_ylabel(HEADLINE)
     axes[0].grid(alpha=0.3)
-    axes[0].legend()
+    if done.empty:  # a legend of nothing is a matplotlib warning on the user's console
+        axes[0].text(0.5, 0.5, "no run completed", ha="center", transform=axes[0].transAxes)
+    else:
+        axes[0].legend()
     if not pairs.empty and label in pairs:
         xs = _axis_values(pairs[label])
         for series, metric in enumerate(MAX_RATIOS):

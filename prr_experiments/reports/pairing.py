@@ -152,8 +152,9 @@ class PairedReplicates:
         ``run_b`` (run directories, if the rows have ``run_dir``) and ``<metric>_a``,
         ``<metric>_b`` for each metric.
     excluded : pandas.DataFrame
-        One row per pair where a replicate did not complete: the key columns, ``status_a``,
-        ``status_b`` and ``reason`` (which side failed and why). Nothing is dropped silently.
+        One row per pair where a replicate did not complete or has no partner: the key
+        columns, ``status_a``, ``status_b`` and ``reason`` (which side failed, or is
+        :data:`MISSING`, and why). Nothing is dropped silently.
     """
 
     pairs: pd.DataFrame
@@ -179,15 +180,26 @@ def _check_unique(rows: pd.DataFrame, keys: list[str], side: str) -> None:
         )
 
 
-def _check_matched(merged: pd.DataFrame, keys: list[str]) -> None:
-    for side, other in (("A", "B"), ("B", "A")):
-        lonely = merged[merged["_merge"] == ("left_only" if side == "A" else "right_only")]
-        if not lonely.empty:
-            raise PairingError(
-                f"{len(lonely)} rows of controller {side} have no partner of controller "
-                f"{other}, e.g. {_key_text(lonely.iloc[0][keys])}: both controllers must be run "
-                "on the same conditions and replicates"
+#: The status of the side of a pair that has no row at all (its job is missing from the sweep
+#: or never wrote its config).
+MISSING = "missing"
+
+
+def _mark_missing(merged: pd.DataFrame) -> pd.DataFrame:
+    """The pairs with one side absent, that side's status :data:`MISSING`: they are excluded
+    with that reason, as a failed replicate is, instead of stopping the whole report."""
+    merged = merged.copy()
+    for side, only in (("b", "left_only"), ("a", "right_only")):
+        lonely = merged["_merge"] == only
+        merged[f"status_{side}"] = merged[f"status_{side}"].astype(object)
+        merged.loc[lonely, f"status_{side}"] = MISSING
+        if f"reason_{side}" in merged:
+            merged[f"reason_{side}"] = merged[f"reason_{side}"].astype(object)
+            merged.loc[lonely, f"reason_{side}"] = (
+                "no run of this condition and replicate (its job is missing from the sweep or "
+                "did not start)"
             )
+    return merged
 
 
 def _check_seeds(merged: pd.DataFrame, keys: list[str], seeds: list[str]) -> None:
@@ -247,7 +259,8 @@ def pair_replicates(
     ------
     PairingError
         If a column is missing, the masks overlap, a controller has two rows with the same key,
-        a row has no partner, or the seed columns of a pair differ.
+        or the seed columns of a pair differ. A row without a partner is an excluded pair, its
+        partner's status :data:`MISSING`.
     """
     keys = [*condition, REPLICATE]
     missing = [c for c in [*keys, "status", *metrics] if c not in rows]
@@ -262,7 +275,7 @@ def pair_replicates(
     _check_unique(side_a, keys, "A")
     _check_unique(side_b, keys, "B")
     merged = side_a.merge(side_b, on=keys, how="outer", suffixes=("_a", "_b"), indicator=True)
-    _check_matched(merged, keys)
+    merged = _mark_missing(merged)
     _check_seeds(merged, keys, seeds)
     done = (merged["status_a"] == "completed") & (merged["status_b"] == "completed")
     renamed = {"run_dir_a": "run_a", "run_dir_b": "run_b"}

@@ -130,5 +130,5 @@ def failures(failed_runs: int, excluded_pairs: int) -> str:
     """The paragraph of the failures section."""
     return (
         f"{failed_runs} runs did not complete; {excluded_pairs} pairs were excluded because one "
-        "side failed (they count in no ratio)."
+        "side failed or is missing from the sweep (they count in no ratio)."
     )

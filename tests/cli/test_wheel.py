@@ -1,7 +1,6 @@
 """conf/ works from a non-editable wheel installed in a fresh venv, run from elsewhere; the
 wheel carries every file of conf/ and its build says nothing a user cannot act on."""
 
-import json
 import site
 import subprocess
 import sys
@@ -62,9 +61,15 @@ def test_wheel_in_a_fresh_venv(tmp_path):
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     prr_run = venv / "bin" / "prr-run"
-    process = run_cli(["output.figures=false", "controller=adaptive"], elsewhere, prr_run)
-    assert process.returncode == 0, process.stderr
-    metrics_file = next((elsewhere / "outputs" / "runs").glob("*_adaptive/metrics.json"))
-    assert json.loads(metrics_file.read_text())["status"] == "completed"
+    # The configs composed from the wheel's conf/ (no simulation: the wheel's modules are new
+    # files to numba, whose cache is keyed on the source path, and a run would compile the
+    # whole core again, two minutes of this test's CPU for nothing about the wheel).
+    job = run_cli(
+        ["--cfg", "job", "controller=adaptive", "experiment=robustness"], elsewhere, prr_run
+    )
+    assert job.returncode == 0, job.stderr
+    assert "name: adaptive" in job.stdout and "experiment_name: robustness" in job.stdout, (
+        job.stdout
+    )
     listing = run_cli(["--help"], elsewhere, prr_run).stdout
     assert "trajectory: circle, multisine, paper, paper_eq25_literal, point_to_point" in listing

@@ -42,8 +42,10 @@ def test_every_sweep_syntax_gives_hydras_jobs_files_and_numbers(tmp_path, launch
     grid = [
         "experiment=paper_rates",  # hydra.sweeper.params: 5 control rates
         "controller=glob(adaptive*)",
-        "payload.mass=range(0,2)",
-        "trajectory.speed=choice(1,0.5)",
+        # One value each (the syntax is what is tested; every job costs Hydra's basic sweeper
+        # two compositions, about half a second).
+        "payload.mass=range(1,2)",
+        "trajectory.speed=choice(0.5)",
     ]
     sweeps = {}
     for sweeper in ("basic", "prr"):
@@ -55,7 +57,7 @@ def test_every_sweep_syntax_gives_hydras_jobs_files_and_numbers(tmp_path, launch
         )
         assert process.returncode == 0, process.stderr
         sweeps[sweeper] = _jobs(sweep_dir)
-    assert len(sweeps["prr"]) == 5 * 2 * 2 * 2
+    assert len(sweeps["prr"]) == 5 * 2
     # Bit for bit: the same config, overrides and metrics (every number) in every job.
     assert sweeps["prr"] == sweeps["basic"]
 

@@ -3,9 +3,11 @@ small committed study gives the committed pages (a refactor of the report code c
 number and no word of them)."""
 
 import filecmp
+import shutil
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import pandas as pd
 
 from prr_experiments.cli.report import EXIT_NO_REPORT
 from prr_experiments.cli.report import main as prr_report
@@ -83,3 +85,20 @@ def test_a_missing_training_sweep_writes_no_report(tmp_path, monkeypatch, capsys
         f"prr-report: error: sweep directory {missing} does not exist\n"
     )
     assert not out.exists()
+
+
+def test_a_study_with_a_job_missing_is_reported_with_its_pairs_excluded(tmp_path, monkeypatch):
+    """Issue 26: a job of one arm missing (a sweep stopped before it started) used to stop
+    prr-report with a pairing traceback; its partners' replicates are excluded pairs."""
+    sweep = tmp_path / "sweep"
+    shutil.copytree(REPO / STUDY, sweep)
+    shutil.rmtree(sweep / "5")  # adaptive_paper on the second condition
+    out = tmp_path / "reports"
+    assert prr_report([str(sweep), "--name", "gap", "--out-root", str(out)]) == 0
+    plt.close("all")
+    markdown = (out / "gap" / "report.md").read_text()
+    replicates = len(pd.read_parquet(sweep / "4" / "replicates.parquet"))
+    assert (
+        f"0 runs did not complete; {replicates} pairs were excluded because one side failed or "
+        "is missing from the sweep"
+    ) in markdown

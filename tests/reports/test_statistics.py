@@ -6,7 +6,7 @@ import pytest
 from scipy.stats import binom
 
 from prr_experiments.reports.analysis import matched_summary
-from prr_experiments.reports.pairing import PairingError, pair_replicates, paired_ratio
+from prr_experiments.reports.pairing import MISSING, PairingError, pair_replicates, paired_ratio
 from prr_experiments.reports.statistics import (
     SUMMARY_COLUMNS,
     bootstrap_interval,
@@ -144,21 +144,24 @@ def test_pairing_matches_the_right_partner():
     assert (pairs["run_b"] == "runs/pd-" + condition.astype(str)).all()
 
 
-def test_pairing_refuses_unmatched_duplicated_and_unseeded_rows():
+def test_a_row_without_a_partner_is_an_excluded_pair_with_its_reason():
     rows = _rows(np.random.default_rng(1))
-    lonely = rows.drop(
-        rows.index[
-            (rows["cfg.controller.name"] == "pd")
-            & (rows["cfg.disturbance.name"] == "c2")
-            & (rows["replicate"] == 3)
-        ]
+    gone = (
+        (rows["cfg.controller.name"] == "pd")
+        & (rows["cfg.disturbance.name"] == "c2")
+        & (rows["replicate"] == 3)
     )
-    with pytest.raises(
-        PairingError,
-        match=r"1 rows of controller A have no partner of controller B, e\.g\. "
-        r"cfg\.disturbance\.name = 'c2', replicate = 3",
-    ):
-        _pair(lonely)
+    paired = _pair(rows.drop(rows.index[gone]))
+    complete = _pair(rows)
+    assert len(paired.pairs) == len(complete.pairs) - 1
+    [excluded] = paired.excluded.to_dict("records")
+    assert excluded["cfg.disturbance.name"] == "c2" and excluded["replicate"] == 3
+    assert (excluded["status_a"], excluded["status_b"]) == ("completed", MISSING)
+    assert excluded["reason"].startswith("B missing")
+
+
+def test_pairing_refuses_duplicated_and_unseeded_rows():
+    rows = _rows(np.random.default_rng(1))
     twice = pd.concat([rows, rows.iloc[[0]]], ignore_index=True)
     with pytest.raises(PairingError, match="has 2 rows sharing a key"):
         _pair(twice)
