@@ -19,7 +19,9 @@ from prr_experiments.robot.kinematics import (
 from prr_experiments.robot.linalg import mat_vec
 
 
-@jit(inline=True)
+# Both plain jit with arguments that do not name the law: compiled once for every law's step
+# (inlined, numba compiled them again inside each law's; docs/architecture.md).
+@jit
 def desired_joint_motion(geometry, reference, desired, with_basis):
     """``(ok, q_d_dot, q_d_ddot)`` of the reference sample; ``desired`` (StateTerms) is filled
     at ``(X_d, X_d_dot)`` (so ``desired.q`` is ``q_d``), its inertia basis only if
@@ -46,8 +48,8 @@ def desired_joint_motion(geometry, reference, desired, with_basis):
     return True, q_d_dot, q_d_ddot
 
 
-@jit(inline=True)
-def estimate_pose(params, pose_estimate, q, q_dot, measured, jac):
+@jit
+def estimate_pose(geometry, fk_tolerance, pose_estimate, q, q_dot, measured, jac):
     """The controller's pose from its measurements: forward kinematics warm-started at
     ``pose_estimate`` (updated in place), ``J_P`` into ``jac`` and ``X_hat_dot = J_P^-1 q_dot``;
     ``measured`` (StateTerms) is filled at ``(X_hat, X_hat_dot)``.
@@ -57,15 +59,15 @@ def estimate_pose(params, pose_estimate, q, q_dot, measured, jac):
     """
     pose = np.empty(3)
     fk_status, _ = forward_kinematics_into(
-        params.geometry, q, pose_estimate, pose, params.fk_tolerance, FK_MAX_ITERATIONS
+        geometry, q, pose_estimate, pose, fk_tolerance, FK_MAX_ITERATIONS
     )
     if fk_status != STATUS_OK:
         return ControlStatus.FK_FAILED, np.zeros(3)
     for k in range(3):
         pose_estimate[k] = pose[k]
     jac_inv = np.empty((3, 3))
-    if jacobian_into(params.geometry, pose, q, jac) == 0.0 or inverse3_into(jac, jac_inv) == 0.0:
+    if jacobian_into(geometry, pose, q, jac) == 0.0 or inverse3_into(jac, jac_inv) == 0.0:
         return ControlStatus.SINGULAR, np.zeros(3)
     pose_rate = mat_vec(jac_inv, q_dot)
-    state_terms_into(params.geometry, pose, pose_rate, measured, True)
+    state_terms_into(geometry, pose, pose_rate, measured, True)
     return ControlStatus.OK, pose_rate

@@ -75,7 +75,9 @@ def _controller_step(params, state, reference, q, q_dot, signals):
             return ControlStatus.REFERENCE_UNREACHABLE
         measured = work.measured_terms
         jac = np.empty((3, 3))
-        pose_status, pose_rate = estimate_pose(params, state.pose_estimate, q, q_dot, measured, jac)
+        pose_status, pose_rate = estimate_pose(
+            params.geometry, params.fk_tolerance, state.pose_estimate, q, q_dot, measured, jac
+        )
         if pose_status != ControlStatus.OK:
             return pose_status
 
