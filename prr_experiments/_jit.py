@@ -42,19 +42,55 @@ def _code_of(source: bytes) -> bytes:
     return ast.dump(tree).encode()
 
 
-def _source_hash() -> str:
+def _core_files() -> list[tuple[str, bytes]]:
     package = Path(__file__).parent
-    digest = hashlib.sha256(_code_of(Path(__file__).read_bytes()))
+    files = [("_jit.py", Path(__file__).read_bytes())]
     for name in CORE_PACKAGES:
         for path in sorted((package / name).rglob("*.py")):
-            digest.update(path.relative_to(package).as_posix().encode())
-            digest.update(_code_of(path.read_bytes()))
+            files.append((path.relative_to(package).as_posix(), path.read_bytes()))
+    return files
+
+
+def _syntax_hash(files: list[tuple[str, bytes]]) -> str:
+    digest = hashlib.sha256(_code_of(files[0][1]))
+    for name, source in files[1:]:
+        digest.update(name.encode())
+        digest.update(_code_of(source))
     return digest.hexdigest()[:16]
 
 
+def _source_hash() -> str:
+    """The hash of the core's syntax trees (:func:`_code_of`), remembered under the hash of its
+    bytes: parsing the ~60 core files cost every process 0.4 s at import (every command line,
+    every refusal of a bad input), hashing their bytes costs a few ms."""
+    files = _core_files()
+    raw = hashlib.sha256()
+    for name, source in files:
+        raw.update(name.encode() + b"\0" + source + b"\0")
+    memo = _cache_base() / "source-hashes" / raw.hexdigest()[:32]
+    try:
+        known = memo.read_text()
+        if len(known) == 16:
+            return known
+    except OSError:
+        pass
+    syntax = _syntax_hash(files)
+    try:  # a memo that cannot be written only costs the parse next time
+        memo.parent.mkdir(parents=True, exist_ok=True)
+        partial = memo.with_suffix(f".{os.getpid()}.tmp")
+        partial.write_text(syntax)
+        os.replace(partial, memo)
+    except OSError:
+        pass
+    return syntax
+
+
+def _cache_base() -> Path:
+    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "prr-experiments"
+
+
 def _cache_dir() -> str:
-    base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
-    return str(base / "prr-experiments" / f"numba-{_source_hash()}")
+    return str(_cache_base() / f"numba-{_source_hash()}")
 
 
 if "NUMBA_CACHE_DIR" not in os.environ:

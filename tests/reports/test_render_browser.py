@@ -104,8 +104,22 @@ def check_page(driver, report_dir: Path, screenshot: Path) -> dict:
     dict
         What was seen: title, heading counts, images, tables, page size in bytes.
     """
+    from selenium.common.exceptions import TimeoutException
+    from selenium.webdriver.support.ui import WebDriverWait
+
     page, markdown = report_dir / "report.html", (report_dir / "report.md").read_text()
     driver.get(page.as_uri())
+    # A page of several MB (inline figures) can still be parsing when get returns on a busy
+    # machine (4 of 18 sections counted once): wait until the document is complete and holds
+    # every section, then read it (a page that never does fails the checks below).
+    sections = len(re.findall(r"^## ", markdown, re.MULTILINE))
+    script = "return [document.readyState, document.querySelectorAll('h2').length]"
+    try:
+        WebDriverWait(driver, 120, poll_frequency=0.5).until(
+            lambda d: d.execute_script(script) == ["complete", sections]
+        )
+    except TimeoutException:
+        pass
     seen = driver.execute_script(
         """
         const images = Array.from(document.images);
@@ -124,7 +138,7 @@ def check_page(driver, report_dir: Path, screenshot: Path) -> dict:
     driver.save_screenshot(str(screenshot))
     title = markdown.splitlines()[0].removeprefix("# ")
     assert seen["title"] == title and seen["h1"] == [title]
-    assert seen["h2"] == len(re.findall(r"^## ", markdown, re.MULTILINE)) > 0
+    assert seen["h2"] == sections > 0
     assert len(seen["images"]) == len(re.findall(r"^!\[", markdown, re.MULTILINE))
     for complete, width, alt in seen["images"]:
         assert complete and width > 0, f"image {alt!r} did not load"
