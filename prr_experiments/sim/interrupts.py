@@ -4,7 +4,7 @@ Python runs a SIGINT handler between two bytecodes of the main thread, wherever 
 numba dispatcher runs Python bytecode around the compiled code (typing the arguments, boxing
 the result records through their NamedTuple constructors), and a KeyboardInterrupt raised
 there leaves the dispatcher's error path with a half-built result: seen as a ``SystemError``
-and, one time in four under ``prr-tune``, as a segmentation fault (issue 26). A
+and, in 3 of 20 tries under ``prr-tune``, as a segmentation fault (issue 26). A
 KeyboardInterrupt raised in a weak-reference callback (SQLAlchemy's, under optuna) is printed
 and dropped, and the Ctrl-C is lost.
 
