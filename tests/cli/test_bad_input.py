@@ -5,6 +5,8 @@ import json
 
 import pytest
 
+from tests.cli.one_process import run_many
+
 CASES = [
     # (overrides, exit code, fragments the message must contain)
     (
@@ -214,11 +216,26 @@ CASES = [
 ]
 
 
+@pytest.fixture(scope="module")
+def refused(tmp_path_factory):
+    """Every case of :data:`CASES` through ``prr-run``'s ``main()``, all in one child process
+    (:mod:`tests.cli.one_process`), each in a folder of its own: ``[(folder, result)]``."""
+    folders = [tmp_path_factory.mktemp("case") for _ in CASES]
+    results = run_many(
+        [(folder, overrides) for folder, (overrides, _, _) in zip(folders, CASES, strict=True)]
+    )
+    return list(zip(folders, results, strict=True))
+
+
+# One worker runs every case, so that the child process starts once.
+@pytest.mark.xdist_group("bad_input")
 @pytest.mark.parametrize(
-    ("overrides", "code", "fragments"), CASES, ids=[" ".join(c[0]) for c in CASES]
+    ("index", "code", "fragments"),
+    [(index, code, fragments) for index, (_, code, fragments) in enumerate(CASES)],
+    ids=[" ".join(c[0]) for c in CASES],
 )
-def test_bad_input_is_a_clear_error(cli, overrides, code, fragments):
-    process = cli(*overrides)
+def test_bad_input_is_a_clear_error(refused, index, code, fragments):
+    folder, process = refused[index]
     assert process.returncode == code, (process.stdout, process.stderr)
     message = process.stderr
     for fragment in fragments:
@@ -226,10 +243,20 @@ def test_bad_input_is_a_clear_error(cli, overrides, code, fragments):
     assert "Traceback" not in message
     assert "To append to your config" not in message  # Hydra's advice to bypass the schema
     assert "ListConfig" not in message  # OmegaConf's words, not the user's
-    outputs = cli.cwd / "outputs"
+    outputs = folder / "outputs"
     assert not list(outputs.rglob("metrics.json")) and not list(outputs.rglob("*.parquet"))
     assert not list(outputs.rglob("*.png"))
     assert not any(path.is_dir() and path.name.startswith("20") for path in outputs.rglob("*"))
+
+
+@pytest.mark.xdist_group("bad_input")
+@pytest.mark.parametrize("index", [0, 2, len(CASES) - 1])
+def test_the_console_script_refuses_as_main_does(refused, cli, index):
+    """The cases above call ``main()`` in one process; the console script, in a process of
+    its own, gives the same exit status and the same message."""
+    process = cli(*CASES[index][0])
+    assert process.returncode == refused[index][1].returncode
+    assert process.stderr == refused[index][1].stderr
 
 
 SCHEMALESS = {
