@@ -22,7 +22,7 @@ from prr_experiments.reports.family_analysis import (
     overall_row,
 )
 from prr_experiments.reports.robustness_load import CONDITION
-from prr_experiments.reports.wording import percent_change, with_interval
+from prr_experiments.reports.wording import made_from, percent_change, with_interval
 
 Results = dict[Comparison, ComparisonResult]
 #: What a metric is called in a sentence (the headings say which statistic: RMS).
@@ -63,13 +63,13 @@ MEDIANS = "Median over the replicates of `{metric}` ({unit}), per condition and 
 
 def lead(family: Family) -> str:
     """The paragraph under the title: what the report is made from and how to read it."""
-    rows = family.rows
-    done = int((rows["status"] == "completed").sum())
-    return (
-        f"Made from `{family.sweep_dir}` ({len(family.runs)} runs, {len(rows)} simulations of "
-        f"which {done} completed; controllers {', '.join(family.controllers)}; "
-        f"{len(family.conditions)} conditions). Ratios are paired by condition and replicate "
-        "seed: below 1 the first controller has the smaller error. A difference is called only "
+    made = made_from(
+        family.sweep_dir, len(family.runs), family.rows["status"], "controllers",
+        family.controllers, len(family.conditions),
+    )  # fmt: skip
+    return made + (
+        " Ratios are paired by condition and replicate seed: below 1 the first controller has "
+        "the smaller error. A difference is called only "
         "where the 95 % bootstrap interval of the median ratio excludes 1 (marked *). "
         "`prr-report <sweep dir> --name sync-family` rebuilds this report from disk."
     )

@@ -12,7 +12,7 @@ import pandas as pd
 
 from prr_experiments.reports.robustness_analysis import ComparisonResult, tally
 from prr_experiments.reports.robustness_load import CONDITION, HEADLINE, Comparison, Study
-from prr_experiments.reports.wording import percent_change, with_interval
+from prr_experiments.reports.wording import made_from, percent_change, with_interval
 
 #: What the overall tables show.
 OVERALL = (
@@ -55,12 +55,12 @@ TRAINING = (
 
 def lead(study: Study) -> str:
     """The paragraph under the title: what the report is made from and how to read it."""
-    rows = study.rows
-    completed = int((rows["status"] == "completed").sum())
-    return (
-        f"Made from `{study.sweep_dir}` ({len(study.runs)} runs, {rows.shape[0]} simulations of "
-        f"which {completed} completed; arms {', '.join(study.arms)}; {len(study.conditions)} "
-        "conditions). Ratios are the first arm over the second, paired by condition and "
+    made = made_from(
+        study.sweep_dir, len(study.runs), study.rows["status"], "arms", study.arms,
+        len(study.conditions),
+    )  # fmt: skip
+    return made + (
+        " Ratios are the first arm over the second, paired by condition and "
         "replicate (one robot per replicate, the same for every arm): below 1 the first is "
         "better. A difference is called only where the 95 % bootstrap interval excludes 1 "
         "(marked *)."

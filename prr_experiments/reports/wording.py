@@ -29,3 +29,26 @@ def percent_change(ratio: float, words: bool = False) -> str:
 def with_interval(value: float, low: float, high: float, digits: int = 3) -> str:
     """``value [low, high]``, each to ``digits`` decimals: ``0.974 [0.952, 0.985]``."""
     return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def made_from(sweep_dir, runs: int, statuses, members: str, names, conditions: int) -> str:
+    """The first sentence of a study report (robustness, synchronization family): the sweep,
+    its runs and simulations, who was compared and on how many conditions.
+
+    Parameters
+    ----------
+    sweep_dir : path-like
+    runs : int
+        Runs of the sweep.
+    statuses : pandas.Series of str
+        The status of every simulation (one per replicate).
+    members : str
+        What was compared ("arms", "controllers"), followed by ``names``.
+    names : sequence of str
+    conditions : int
+    """
+    done = int((statuses == "completed").sum())
+    return (
+        f"Made from `{sweep_dir}` ({runs} runs, {len(statuses)} simulations of which {done} "
+        f"completed; {members} {', '.join(names)}; {conditions} conditions)."
+    )
