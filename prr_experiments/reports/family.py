@@ -19,6 +19,7 @@ from prr_experiments.io import write_atomic
 from prr_experiments.reports import family_text as text
 from prr_experiments.reports.columns import CONTROLLER_COLUMN
 from prr_experiments.reports.family_analysis import (
+    MEDIAN_ONLY,
     METRICS,
     OVERALL,
     PARTNERS,
@@ -85,7 +86,7 @@ def _share_section(family: Family) -> Section:
 
 def _medians_section(family: Family) -> Section:
     blocks = []
-    for metric, _, unit in METRICS:
+    for metric, _, unit in (*METRICS, *MEDIAN_ONLY):
         table = by_condition(family, metric)
         if not table.empty:
             blocks += [text.MEDIANS.format(metric=metric, unit=unit), table]
@@ -135,7 +136,7 @@ def build_sections(family: Family, results: Results, report_dir: Path) -> list[S
     return [
         Section(None, [text.lead(family)]),
         Section("Answer", text.answer(results)),
-        Section("What the intervals mean", [text.REPLICATES.format(overall=OVERALL)]),
+        Section("What the intervals mean", [text.intervals(family)]),
         *_ratio_sections(family, results, report_dir),
         _share_section(family),
         _medians_section(family),
@@ -157,7 +158,8 @@ def write_family_report(family: Family, report_dir: Path) -> Path:
     if not any(comparison.kind == "partner" for comparison in results):
         raise FamilyError(f"{family.sweep_dir}: no law with its partner among {family.controllers}")
     report_dir = write_ratio_tables(report_dir, ratios_table(results), CONDITION)
-    recorded = [m for m in (*(m for m, _, _ in METRICS), SHARE) if m in family.rows]
+    recorded = [m for m, _, _ in (*METRICS, *MEDIAN_ONLY)] + [SHARE]
+    recorded = [m for m in recorded if m in family.rows]
     medians = pd.concat(
         [by_condition(family, m).assign(metric=m) for m in recorded], ignore_index=True
     )

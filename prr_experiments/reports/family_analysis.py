@@ -38,6 +38,12 @@ METRICS = (
     ("leg_sync_err_rms_mm", "leg synchronization error |L e|, RMS", "mm"),
 )
 HEADLINE = METRICS[0][0]
+#: Reported per controller beside :data:`METRICS` (medians, not compared in pairs): the largest
+#: contour error, and the paper's synchronization error ``eps`` (eq. 8) beside ``|L e|``.
+MEDIAN_ONLY = (
+    ("contour_err_max_mm", "contour error on the true pose, largest", "mm"),
+    ("sync_err_rms_mm_s", "the paper's synchronization error eps (eq. 8) as logged, RMS", "mm/s"),
+)
 #: The coupling's share of the feedback force (a property of a law, not compared in pairs).
 SHARE = "coupling_share"
 #: The label of the row that pools every condition's pairs.

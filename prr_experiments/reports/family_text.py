@@ -35,13 +35,25 @@ WORDS = {
 #: Decimals of every ratio and interval: the partners differ by parts per thousand.
 DIGITS = 4
 
-REPLICATES = (
-    "The replicates of a condition differ only in their "
-    "measurement noise (sensor seeds 0-4; the robot, its friction and the disturbance are the "
-    "same in every replicate), so these intervals bound the effect of sensor noise on fixed "
-    "robots, not robot-to-robot variation: a population of robots is a later issue (SPEC 16). "
-    "The pooled row ('{overall}') resamples the pairs of every condition together."
+#: What the intervals bound when every replicate is the config's one robot.
+FIXED_ROBOT = (
+    "The replicates of a condition differ only in their random seeds (sensor seeds {sensor}; "
+    "the same under every controller: replicate r of a condition is paired across "
+    "controllers); the robot, its friction and a step disturbance are the same in every "
+    "replicate, so these intervals bound the effect of measurement noise on one robot per "
+    "condition, not the variation from robot to robot. A population of robots "
+    "(`population=robots`, SPEC 16) draws a robot per replicate; `experiment=robustness` runs "
+    "the family that way."
 )
+#: What the intervals bound when every replicate is a robot drawn from the population.
+POPULATION = (
+    "Each replicate of a condition is a robot of its own, drawn from SPEC 16's spreads "
+    "(`population=robots`, robot seeds {robots}), with its own measurement noise (sensor "
+    "seeds {sensor}); replicate r is the same robot under every controller, so it is paired "
+    "across controllers. These intervals bound the variation over robots drawn like these (and "
+    "their noise), at these conditions; every controller keeps the nominal model."
+)
+POOLED = " The pooled row ('{overall}') resamples the pairs of every condition together."
 PARTNER_TABLE = (
     "Median paired ratio law / its diagonal partner of `{metric}` with its 95 % bootstrap "
     "interval (* where it excludes 1): below 1, coupling the legs makes `{metric}` smaller."
@@ -73,6 +85,25 @@ def lead(family: Family) -> str:
         "where the 95 % bootstrap interval of the median ratio excludes 1 (marked *). "
         "`prr-report <sweep dir> --name sync-family` rebuilds this report from disk."
     )
+
+
+def _seed_range(rows: pd.DataFrame, column: str) -> str:
+    """``"0-4"`` (or ``"7"``): the smallest and largest of a seed column."""
+    seeds = rows[column].dropna().astype(int)
+    low, high = int(seeds.min()), int(seeds.max())
+    return f"{low}" if low == high else f"{low}-{high}"
+
+
+def intervals(family: Family) -> str:
+    """What the intervals bound, from the seeds the sweep's replicates recorded: measurement
+    noise on one robot per condition, or a population of robots (``robot_seed`` recorded)."""
+    rows = family.rows
+    sensor = _seed_range(rows, "sensor_seed") if "sensor_seed" in rows else "not recorded"
+    if "robot_seed" in rows and rows["robot_seed"].notna().any():
+        text = POPULATION.format(robots=_seed_range(rows, "robot_seed"), sensor=sensor)
+    else:
+        text = FIXED_ROBOT.format(sensor=sensor)
+    return text + POOLED.format(overall=OVERALL)
 
 
 def ratio_text(row: pd.Series | None) -> str:

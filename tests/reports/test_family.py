@@ -22,7 +22,7 @@ from prr_experiments.reports.family_analysis import (
     family_of,
     is_family,
 )
-from prr_experiments.reports.family_text import answer
+from prr_experiments.reports.family_text import answer, intervals
 from prr_experiments.reports.render import render_markdown
 from prr_experiments.reports.robustness_load import ARM, CONDITION
 
@@ -219,3 +219,14 @@ def test_a_sweep_report_of_runs_without_the_family_metrics_says_not_recorded(
     fresh = (write_sweep_report(small_sweep, "new", tmp_path).report_dir / "report.md").read_text()
     assert "Not recorded in these runs" not in fresh
     assert "| leg_sync_err_rms_mm | coupling_share |" in fresh
+
+
+def test_the_intervals_say_whether_replicates_are_robots_or_only_sensor_noise():
+    family = _family()
+    fixed = intervals(family)
+    assert "sensor seeds 0-5" in fixed and "one robot per condition" in fixed
+    assert f"'{OVERALL}'" in fixed
+    rows = family.rows.assign(robot_seed=7000 + family.rows["replicate"])
+    population = intervals(Family(family.sweep_dir, family.runs, rows))
+    assert "robot seeds 7000-7005" in population and "sensor seeds 0-5" in population
+    assert "variation over robots" in population and "one robot per condition" not in population

@@ -27,7 +27,14 @@ def test_the_preset_runs_every_law_and_partner_on_the_training_conditions():
     conditions = params["condition"].split(",")
     assert conditions[0] == "paper_move" and sorted(conditions[1:]) == training
     train = yaml.safe_load((CONF / "experiment" / "robustness_train.yaml").read_text())
-    assert preset["sim"] == train["sim"]  # the training study's replicates, noise, torque limit
+    # The training study's noise and torque limit, and its population of robots from the same
+    # seed (its five robots are the first five of this preset's twenty).
+    assert {k: v for k, v in preset["sim"].items() if k != "replicates"} == {
+        k: v for k, v in train["sim"].items() if k != "replicates"
+    }
+    assert preset["sim"]["replicates"] == 20 > train["sim"]["replicates"]
+    assert preset["defaults"] == train["defaults"] == [{"override /population": "robots"}]
+    assert preset["population"] == train["population"]
     assert preset["report"]["name"] == "sync-family"
 
 
