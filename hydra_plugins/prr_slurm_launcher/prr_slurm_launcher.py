@@ -47,6 +47,7 @@ from prr_experiments.cli.slurm_queue import (
     ENDED_STATES,
     GONE,
     HAS_RESULT,
+    LOST,
     RUNNING_STATES,
     wait_for_jobs,
 )
@@ -71,6 +72,10 @@ class PrrSlurmQueueConf(SlurmQueueConf):
     result_wait_s : float
         Seconds to wait for a result file after SLURM says a job ended (a slow shared
         filesystem shows files late), before the job counts as failed (>= 0).
+    start_wait_s : float
+        Seconds a job may be RUNNING in SLURM before its log file appears (> 0): longer, and
+        its launch was lost (a slurmd restarted as the controller sent it); it is cancelled
+        and counts as failed, so that ``resume=true`` reruns it.
     """
 
     _target_: str = "hydra_plugins.prr_slurm_launcher.prr_slurm_launcher.PrrSlurmLauncher"
@@ -78,6 +83,7 @@ class PrrSlurmQueueConf(SlurmQueueConf):
     warm_cache: bool = True
     max_array_size: int = 1000
     result_wait_s: float = 15.0
+    start_wait_s: float = 300.0
 
 
 # Named by conf/hydra/launcher/slurm.yaml; stored when Hydra discovers this plugin.
@@ -116,16 +122,19 @@ class PrrSlurmLauncher(SlurmLauncher):
         warm_cache: bool = True,
         max_array_size: int = 1000,
         result_wait_s: float = 15.0,
+        start_wait_s: float = 300.0,
         **params: Any,
     ) -> None:
         _check("poll_s", poll_s, "a number of seconds > 0", poll_s > 0)
         _check("max_array_size", max_array_size, "an integer >= 1", max_array_size >= 1)
         _check("result_wait_s", result_wait_s, "a number of seconds >= 0", result_wait_s >= 0)
+        _check("start_wait_s", start_wait_s, "a number of seconds > 0", start_wait_s > 0)
         super().__init__(**params)
         self.poll_s = float(poll_s)
         self.warm_cache = bool(warm_cache)
         self.max_array_size = int(max_array_size)
         self.result_wait_s = float(result_wait_s)
+        self.start_wait_s = float(start_wait_s)
 
     # -- submission -------------------------------------------------------------------------
 
@@ -231,7 +240,7 @@ class PrrSlurmLauncher(SlurmLauncher):
         def report(states: dict[str, str]) -> None:
             nonlocal last_line
             finished, failed = sweep_progress(sweep_dir)
-            lost = sum(state in ENDED_STATES | {GONE} for state in states.values())
+            lost = sum(state in ENDED_STATES | {GONE, LOST} for state in states.values())
             running = sum(state in RUNNING_STATES for state in states.values())
             pending = len(states) - running - lost - sum(s == HAS_RESULT for s in states.values())
             line = (
@@ -243,7 +252,11 @@ class PrrSlurmLauncher(SlurmLauncher):
                 last_line = line
 
         states = wait_for_jobs(
-            [job.slurm for job in jobs], self.poll_s, self.result_wait_s, on_poll=report
+            [job.slurm for job in jobs],
+            self.poll_s,
+            self.result_wait_s,
+            on_poll=report,
+            start_wait_s=self.start_wait_s,
         )
         for job in jobs:
             job.state = states[job.slurm.job_id]
@@ -269,7 +282,13 @@ class PrrSlurmLauncher(SlurmLauncher):
         from submitit.core.utils import FailedJobError, UncompletedJobError
 
         if not job.slurm.paths.result_pickle.exists():
-            if job.state == GONE:
+            if job.state == LOST:
+                why = (
+                    f"was RUNNING in SLURM for more than {self.start_wait_s:g} s but never "
+                    f"started (its log {job.slurm.paths.stdout} did not appear: a launch lost "
+                    "when the node's slurmd restarted?), so it was cancelled"
+                )
+            elif job.state == GONE:
                 why = (
                     f"left SLURM's queue without writing {METRICS_FILE} (cancelled while "
                     "pending, or purged after MinJobAge)"

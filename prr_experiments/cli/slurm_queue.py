@@ -8,6 +8,7 @@ controller still holds, finished ones included for ``MinJobAge`` (300 s by defau
 
 from __future__ import annotations
 
+import math
 import subprocess
 import time
 from collections.abc import Callable
@@ -82,23 +83,39 @@ def query_states(job_ids: list[str]) -> dict[str, str]:
     return parse_squeue(process.stdout)
 
 
+def cancel(job_id: str) -> None:
+    """``scancel`` one job or array task; a failure is ignored (the job may have ended)."""
+    try:
+        subprocess.run(["scancel", job_id], capture_output=True, timeout=60, check=False)
+    except (OSError, subprocess.TimeoutExpired):
+        pass
+
+
 #: State of a job that has its result file, whatever SLURM says.
 HAS_RESULT = "RESULT"
 #: State of a job the controller forgot (purged after MinJobAge) without a result.
 GONE = "GONE"
+#: State of a job SLURM called running for longer than ``start_wait_s`` while its log never
+#: appeared: its launch was lost (a slurmd restarted as the controller sent it), so it would
+#: hold its slot as RUNNING until the node's next registration; it is cancelled.
+LOST = "LOST"
 # Polls in a row in which squeue answered but no longer listed a job without a result.
 ABSENT_POLLS = 3
 
 
 def wait_for_jobs(
-    jobs: list, poll_s: float, result_wait_s: float, on_poll: Callable | None = None
+    jobs: list,
+    poll_s: float,
+    result_wait_s: float,
+    on_poll: Callable | None = None,
+    start_wait_s: float = math.inf,
 ) -> dict[str, str]:
     """Poll SLURM until every submitit job has written its result or has ended.
 
     Parameters
     ----------
     jobs : list of submitit.Job
-        Submitted jobs (``job_id``, ``paths.result_pickle``).
+        Submitted jobs (``job_id``, ``paths.result_pickle``, ``paths.stdout``).
     poll_s : float
         Seconds between two ``squeue`` calls (> 0).
     result_wait_s : float
@@ -106,16 +123,21 @@ def wait_for_jobs(
         filesystem can show it late).
     on_poll : callable or None
         Called after each poll with the dict of states so far (job id to state).
+    start_wait_s : float
+        Seconds a job may be RUNNING (from the first poll that said so) before its log file
+        (``paths.stdout``, which SLURM opens as the job starts) exists; after that it is
+        :data:`LOST` and cancelled. Infinite: never.
 
     Returns
     -------
     dict of str to str
         Job id to its last state: :data:`HAS_RESULT` for a job with a result file, else the
-        SLURM state it ended in (``FAILED``, ``CANCELLED``, ...) or :data:`GONE`.
+        SLURM state it ended in (``FAILED``, ``CANCELLED``, ...), :data:`GONE` or :data:`LOST`.
     """
     states = {job.job_id: "PENDING" for job in jobs}
     absent = dict.fromkeys(states, 0)
     ended_at: dict[str, float] = {}
+    running_since: dict[str, float] = {}
     waiting = list(jobs)
     while True:
         answered = query_states([job.job_id for job in waiting])
@@ -124,14 +146,21 @@ def wait_for_jobs(
             if job.paths.result_pickle.exists():
                 states[job.job_id] = HAS_RESULT
                 continue
-            if job.job_id in answered:
+            if states[job.job_id] == LOST:
+                pass  # cancelled: SLURM's CANCELLED would hide why
+            elif job.job_id in answered:
                 states[job.job_id] = answered[job.job_id]
                 absent[job.job_id] = 0
             elif answered:
                 absent[job.job_id] += 1
                 if absent[job.job_id] >= ABSENT_POLLS:
                     states[job.job_id] = GONE
-            if states[job.job_id] in ENDED_STATES | {GONE}:
+            if states[job.job_id] == "RUNNING":
+                since = running_since.setdefault(job.job_id, now)
+                if now - since > start_wait_s and not job.paths.stdout.exists():
+                    cancel(job.job_id)
+                    states[job.job_id] = LOST
+            if states[job.job_id] in ENDED_STATES | {GONE, LOST}:
                 ended_at.setdefault(job.job_id, now)
         waiting = [
             job

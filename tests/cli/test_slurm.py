@@ -217,17 +217,15 @@ def test_resume_after_scancel_submits_only_the_cancelled_job(slurm_cluster, tmp_
     assert "2 runs, 2 completed." in (tmp_path / "reports" / "cut" / "report.md").read_text()
 
 
-@pytest.mark.skipif(
-    os.environ.get("PRR_TEST_SLURM_RESTART") != "1",
-    reason="stops and starts the machine's SLURM controller, which other runs may be using; "
-    "opt-in (PRR_TEST_SLURM_RESTART=1): tried once on the one-node cluster, its array task "
-    "was still running 9 minutes after the restart (not yet understood)",
-)
 def test_a_controller_restarted_mid_sweep_leaves_the_sweep_recoverable(slurm_cluster, tmp_path):
-    """Issue 26, item 7: ``slurm-local.sh stop`` then ``start`` while the array runs. The
-    submitting side keeps asking squeue (an unanswered poll is tried again); whatever it then
-    records, ``resume=true`` completes the sweep without running a finished job again."""
-    overrides = _one_at_a_time(tmp_path, "restarted")
+    """Issue 26, item 7: ``slurm-local.sh stop`` then ``start`` (munged, slurmctld, slurmd)
+    as the array is submitted. The submitting side keeps asking squeue (an unanswered poll is
+    tried again). A task whose launch the restart dropped (slurmctld sent it to a slurmd that
+    was stopping: SLURM shows it RUNNING until the node next registers, holding the array's one
+    slot) is cancelled after ``start_wait_s`` without a log and recorded ``job_failed``; a task
+    that launched runs on. Either way the sweep ends, and ``resume=true`` completes it without
+    running a finished job again."""
+    overrides = [*_one_at_a_time(tmp_path, "restarted"), "hydra.launcher.start_wait_s=20"]
     sweep_run = subprocess.Popen(
         [str(BIN / "prr-run"), *overrides],
         cwd=tmp_path,
@@ -242,8 +240,16 @@ def test_a_controller_restarted_mid_sweep_leaves_the_sweep_recoverable(slurm_clu
             assert restarted.returncode == 0, restarted.stderr
             break
     _, err = sweep_run.communicate(timeout=600)
+    assert sweep_run.returncode == 0, err
     assert "Traceback" not in err
     sweep = tmp_path / "sweep"
+    for job in ("0", "1"):
+        failure = sweep / job / "job_failure.json"
+        if failure.exists():  # the dropped launch: why, and how to go on
+            reason = json.loads(failure.read_text())["reason"]
+            assert "never started" in reason and "resume=true" in reason, reason
+        else:
+            assert _metrics(sweep / job)["status"] == "completed"
     before = {path.parent.name: path.stat().st_mtime_ns for path in sweep.glob("*/metrics.json")}
     resumed = run_cli([*overrides, "resume=true"], cwd=tmp_path, timeout=600)
     assert resumed.returncode == 0, resumed.stderr

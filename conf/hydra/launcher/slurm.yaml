@@ -1,6 +1,6 @@
 # SLURM through submitit (optional extra: pip install "prr-experiments[slurm]"):
 #   prr-run --multirun hydra/launcher=slurm hydra.launcher.partition=<yours> experiment=sync_benefit
-# prr-run's launcher (prr_experiments/cli/slurm_launcher.py): submitit's keys, plus progress on
+# prr-run's launcher (hydra_plugins/prr_slurm_launcher): submitit's keys, plus progress on
 # the submitting console, failed SLURM jobs recorded (job_failure.json), resume=true submitting
 # only the missing jobs, and a prr-warm job ahead of the array. See docs/cluster.md.
 # One run needs one core and well under 1 GB for a few seconds (a replicated run: seconds per
