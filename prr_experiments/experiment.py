@@ -8,7 +8,7 @@
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -24,6 +24,7 @@ from prr_experiments.config.build import (
     build_sim,
     build_trajectory,
     check_config,
+    check_group,
 )
 from prr_experiments.config.checks import plain, shown
 from prr_experiments.config.schema import defaults_of
@@ -47,7 +48,7 @@ from prr_experiments.sim import (
     execute_replicates,
     prepare_run,
 )
-from prr_experiments.sim.setup import reference_samples, sample_times
+from prr_experiments.sim.setup import reference_samples, sample_times, with_controller
 
 #: Reference sampling rate (Hz) for scaling the estimator's P(0) by regressor column RMS.
 SCALING_RATE = 2_000.0
@@ -63,6 +64,9 @@ class BuiltExperiment:
     settings: SimSettings
     payload: PayloadSettings
     setup: RunSetup
+    #: What each replicate's controller was built from (one, or one per replicate for a
+    #: random model error): :func:`with_controller_of` builds another controller from them.
+    controller_inputs: tuple[ControllerInputs, ...] = ()
 
 
 @dataclass
@@ -96,7 +100,7 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
     )
     error = build_mismatch(cfg.mismatch)
     # A random model error is drawn per replicate: each replicate has its own controller.
-    controllers = []
+    inputs = []
     first = settings.first_replicate
     for replicate in range(first, first + (settings.replicates if error.random else 1)):
         try:
@@ -106,16 +110,18 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
                 f"mismatch {cfg.mismatch.name!r} is not allowed: the controller's model is not "
                 f"a robot ({problem})"
             ) from problem
-        inputs = ControllerInputs(
-            model,
-            settings.control_rate,
-            cfg.estimator,
-            scaling,
-            true_theta,
-            settings.torque_limit,
-            theta_nominal,
+        inputs.append(
+            ControllerInputs(
+                model,
+                settings.control_rate,
+                cfg.estimator,
+                scaling,
+                true_theta,
+                settings.torque_limit,
+                theta_nominal,
+            )
         )
-        controllers.append(build_controller(cfg.controller, inputs))
+    controllers = [build_controller(cfg.controller, one) for one in inputs]
     controller = controllers[0]
     try:
         setup = prepare_run(
@@ -131,7 +137,28 @@ def build_experiment(cfg: DictConfig) -> BuiltExperiment:
         if error.key == "trajectory":
             raise ConfigError(_unusable_trajectory(cfg, error)) from error
         raise ConfigError(str(error)) from error
-    return BuiltExperiment(robot, trajectory, controller, settings, payload, setup)
+    return BuiltExperiment(robot, trajectory, controller, settings, payload, setup, tuple(inputs))
+
+
+def with_controller_of(built: BuiltExperiment, controller: DictConfig) -> BuiltExperiment:
+    """``built`` with its controller built again from ``controller`` (a config's
+    ``controller`` node): what :func:`build_experiment` gives for a config that is
+    ``built``'s with values of controller keys changed (``prr-tune``'s trials: the same
+    condition, other gains), in a fraction of its time. Only the controller's keys are checked
+    again: gains do not change which of the other groups' keys apply.
+
+    Raises
+    ------
+    ConfigError
+        If the controller's keys are bad input.
+    """
+    check_group(controller, "controller")
+    controllers = [build_controller(controller, one) for one in built.controller_inputs]
+    try:
+        setup = with_controller(built.setup, controllers)
+    except RunSetupError as error:
+        raise ConfigError(str(error)) from error
+    return replace(built, controller=controllers[0], setup=setup)
 
 
 def _changed_keys(cfg: DictConfig, group: str) -> list[str]:

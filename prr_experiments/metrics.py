@@ -223,9 +223,10 @@ def objective_names() -> list[str]:
     return names
 
 
-def run_metrics(result) -> dict[str, float | str | bool]:
-    """Every metric of a :class:`~prr_experiments.sim.SimulationResult`, flat, report units."""
-    metrics: dict[str, float | str | bool] = {
+def run_status(result) -> dict[str, float | str | bool]:
+    """What a run was and how it ended: ``status``, ``reason``, the controller, estimator and
+    plant, the control rate, the samples and the simulated time."""
+    return {
         "status": result.status,
         "reason": result.reason,
         "controller": result.controller,
@@ -236,8 +237,12 @@ def run_metrics(result) -> dict[str, float | str | bool]:
         "plant": result.metadata.get("plant", "model"),
         "simulated_time_s": float(result.time[-1]) if result.time.size else 0.0,
     }
-    if result.time.size == 0:
-        return metrics
+
+
+def pose_metrics(result) -> dict[str, float]:
+    """The platform's pose error (mm, deg): each axis's signed max, RMS and final value, and
+    the position error's RMS and max. A run with samples."""
+    metrics = {}
     error = result.pose_error
     for j, axis in enumerate(AXES):
         scaled = error[:, j] * AXIS_SCALE[axis]
@@ -247,11 +252,22 @@ def run_metrics(result) -> dict[str, float | str | bool]:
     position_error = np.linalg.norm(error[:, :2], axis=1) * 1e3
     metrics["position_err_rms_mm"] = float(rms(position_error))
     metrics["position_err_max_mm"] = float(np.max(position_error))
+    return metrics
+
+
+def torque_metrics(result) -> dict[str, float]:
+    """Each motor's peak torque and the largest (N*m). A run with samples."""
     peak = np.max(np.abs(result.torque), axis=0)
-    for motor in range(3):
-        metrics[f"torque{motor + 1}_max_Nm"] = float(peak[motor])
+    metrics = {f"torque{motor + 1}_max_Nm": float(peak[motor]) for motor in range(3)}
     metrics["torque_max_Nm"] = float(np.max(peak))
-    metrics["control_effort_N2m2s"] = control_effort(result.time, result.torque)
+    return metrics
+
+
+def joint_metrics(result) -> dict[str, float]:
+    """The rest of a run's metrics (a run with samples): control effort, the paper's tracking
+    and synchronization errors (per leg too), chatter, friction work, the synchronization
+    family's metrics, the constraint residual (MuJoCo) and the estimates' final errors."""
+    metrics = {"control_effort_N2m2s": control_effort(result.time, result.torque)}
     metrics["sync_err_rms_mm_s"] = float(
         rms(np.linalg.norm(result.synchronization_error, axis=1)) * 1e3
     )
@@ -276,6 +292,21 @@ def run_metrics(result) -> dict[str, float | str | bool]:
     names = ESTIMABLE_PARAMETER_NAMES[: final_error.size]
     for name, value in zip(names, final_error, strict=True):
         metrics[f"theta_{name}_final_rel_err"] = float(value)
+    return metrics
+
+
+#: The parts of :func:`run_metrics`, in the order of its keys.
+METRIC_PARTS = (pose_metrics, torque_metrics, joint_metrics)
+
+
+def run_metrics(result) -> dict[str, float | str | bool]:
+    """Every metric of a :class:`~prr_experiments.sim.SimulationResult`, flat, report units:
+    :func:`run_status` and, for a run with samples, each of :data:`METRIC_PARTS`."""
+    metrics = run_status(result)
+    if result.time.size == 0:
+        return metrics
+    for part in METRIC_PARTS:
+        metrics.update(part(result))
     return metrics
 
 

@@ -22,7 +22,7 @@ from prr_experiments.config.groups.population import build_population
 from prr_experiments.config.groups.robot import build_robot
 from prr_experiments.config.groups.sim import build_sim
 from prr_experiments.config.groups.trajectory import build_trajectory
-from prr_experiments.config.precheck import check_config
+from prr_experiments.config.precheck import check_config, check_group
 from prr_experiments.sim.effects import PlantEffects
 
 __all__ = [
@@ -41,6 +41,7 @@ __all__ = [
     "build_sim",
     "build_trajectory",
     "check_config",
+    "check_group",
 ]
 
 

@@ -72,3 +72,11 @@ def check_config(cfg: DictConfig) -> None:
         node = cfg.get(group)
         if isinstance(node, DictConfig):
             _inapplicable(node, group)
+
+
+def check_group(node: DictConfig, group: str) -> None:
+    """:func:`check_config`'s checks of one option group's node (``node``, the config's
+    ``group``, e.g. ``"controller"``): for a config whose other groups were checked and did
+    not change."""
+    _unknown_keys(node, group, f"{group} {node.get('name', '?')!r}")
+    _inapplicable(node, group)

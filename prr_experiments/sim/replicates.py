@@ -5,7 +5,7 @@ controller (a random model error)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -116,3 +116,22 @@ def replicate_records(
             )
         )
     return tuple(replicates)
+
+
+def with_controllers(
+    replicates: Sequence[Replicate],
+    controllers: Sequence[Controller],
+    settings: SimSettings,
+    payload: PayloadSettings,
+) -> tuple[Replicate, ...]:
+    """``replicates`` with their controllers replaced by ``controllers`` (one, or one per
+    replicate) and each controller's run parameters derived again, as
+    :func:`replicate_records` derives them; the plants, sensors and draws are kept (they do
+    not depend on the controller)."""
+    changed = []
+    for position, replicate in enumerate(replicates):
+        own = controllers[position] if len(controllers) > 1 else controllers[0]
+        schedule = payload_schedule(replicate.robot, payload, settings.control_period)
+        params = _run_params(own, settings, schedule, replicate.plant.friction)
+        changed.append(replace(replicate, controller=own, params=params))
+    return tuple(changed)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -30,7 +30,7 @@ from prr_experiments.sim.records import (
     References,
     SensorModel,
 )
-from prr_experiments.sim.replicates import replicate_records
+from prr_experiments.sim.replicates import replicate_records, with_controllers
 from prr_experiments.sim.run_records import plant_model
 from prr_experiments.sim.settings import PayloadSettings, SimSettings
 from prr_experiments.sim.stepping import peak_slider_speed, step_limit, substeps_for
@@ -268,4 +268,22 @@ def prepare_run(
         effects=effects,
         replicates=tuple(replicates),
         substeps=max(_substeps(settings, one.plant, reference_array) for one in replicates),
+    )
+
+
+def with_controller(setup: RunSetup, controller: Controller | Sequence[Controller]) -> RunSetup:
+    """``setup`` run by another ``controller`` (one, or one per replicate) of the same control
+    period: what :func:`prepare_run` would give with it, without checking and sampling the
+    reference, the plant and the replicates' robots again (none depends on the controller).
+    ``prr-tune`` runs each trial's gains this way (:mod:`prr_experiments.tuning.composition`).
+
+    Raises
+    ------
+    RunSetupError
+        As :func:`prepare_run`: the controllers' count or period does not fit ``setup``.
+    """
+    controllers = _checked_controllers(controller, setup.settings)
+    replicates = with_controllers(setup.replicates, controllers, setup.settings, setup.payload)
+    return replace(
+        setup, controller=controllers[0], params=replicates[0].params, replicates=replicates
     )

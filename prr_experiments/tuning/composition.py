@@ -8,11 +8,17 @@ once for its sampled-data bound (:mod:`.sampled_cap`); a trial copies that compo
 ``controller.<gain>`` values, which gives exactly the config Hydra would compose with the
 ``controller.<gain>=<value>`` overrides added (``tests/tuning/test_composition.py``). The copy
 is unpickled from the composition pickled once (OmegaConf configs pickle with their schema
-and flags): about 1 ms, against 6-7 ms for ``copy.deepcopy`` of the same config.
+and flags): about 1 ms, against 6-7 ms for ``copy.deepcopy`` of the same config. A trial's run
+is built from the condition's run built once (:attr:`ComposedCondition.built`), with only the
+controller built again (:func:`~prr_experiments.experiment.with_controller_of`) from a copy of
+the composition's controller node (:meth:`ComposedCondition.controller_with_gains`): the rest
+(the reference and its checks, the plants of the population's robots) does not depend on the
+gains and cost most of a trial's time beyond its simulations.
 """
 
 from __future__ import annotations
 
+import copy
 import pickle
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -20,7 +26,7 @@ from dataclasses import dataclass, field
 from omegaconf import DictConfig, OmegaConf
 
 from prr_experiments.control.sampled_stability import operating_points
-from prr_experiments.experiment import build_experiment, load_config
+from prr_experiments.experiment import BuiltExperiment, build_experiment, load_config
 from prr_experiments.overrides import COMPOSITION_ERRORS, check_overrides, explain
 from prr_experiments.tuning.conditions import ConditionError
 from prr_experiments.tuning.sampled_cap import ConditionBound, condition_bound
@@ -45,16 +51,30 @@ class ComposedCondition:
         (:meth:`with_gains` copies it).
     bound : ConditionBound
         The controller's settings and the worst pose, which cap the sampled gains.
+    built : BuiltExperiment
+        The run ``config`` builds; a trial builds only its controller again.
     """
 
     overrides: list[str]
     label: str
     config: DictConfig
     bound: ConditionBound
+    built: BuiltExperiment = field(repr=False, compare=False)
     _pickled: bytes = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         object.__setattr__(self, "_pickled", pickle.dumps(self.config, pickle.HIGHEST_PROTOCOL))
+
+    def controller_with_gains(self, gains: dict[str, float]) -> DictConfig:
+        """A copy of :attr:`config`'s ``controller`` node with each of ``gains`` set: the
+        ``controller`` of :meth:`with_gains` (``tests/tuning/test_runs.py``), without copying
+        the rest of the config, which a trial's run does not read again
+        (:func:`~prr_experiments.experiment.with_controller_of`). The copy keeps the
+        composition as its parent (never written), so it reads its flags from there."""
+        controller = copy.deepcopy(self.config.controller)
+        for gain, value in gains.items():
+            controller[gain] = float(value)
+        return controller
 
     def with_gains(self, gains: dict[str, float]) -> DictConfig:
         """A copy of :attr:`config` with ``controller.<gain>`` set to each of ``gains``
@@ -88,7 +108,7 @@ def compose(overrides: Sequence[str], label: str) -> DictConfig:
     raise ConditionError(f"condition {label} is not allowed: {problem}")
 
 
-def sampled_data_bound(config: DictConfig) -> ConditionBound:
+def sampled_data_bound(config: DictConfig, built: BuiltExperiment | None = None) -> ConditionBound:
     """What caps the sampled gains on the run ``config`` composes: its controller's settings
     and, among :data:`BOUND_POSES` poses of its reference, the worst one for the controller
     at its documented gains (``docs/controllers.md``, "In prr-tune"). The plant is the
@@ -99,12 +119,13 @@ def sampled_data_bound(config: DictConfig) -> ConditionBound:
     ------
     ConfigError
         If the config is bad input (the checks of
-        :func:`~prr_experiments.experiment.build_experiment`).
+        :func:`~prr_experiments.experiment.build_experiment`; ``built``: the run it builds,
+        when built already).
     ValueError
         If the controller has no linearized feedback, or is a composed law on a base its
         search space does not hold (:data:`~.search_spaces.SEARCHED_BASE`).
     """
-    built = build_experiment(config)
+    built = build_experiment(config) if built is None else built
     references = built.setup.reference_array
     poses = references[:: max(1, len(references) // BOUND_POSES)]
     controller = built.controller
@@ -141,8 +162,9 @@ def compose_conditions(
         label = condition_label(index, condition)
         config = compose([*condition, f"controller={controller}"], label)
         try:
-            bound = sampled_data_bound(config)
+            built = build_experiment(config)
+            bound = sampled_data_bound(config, built)
         except ValueError as error:  # a ConfigError, or a law without a linearized feedback
             raise ConditionError(f"condition {label} is not allowed: {error}") from error
-        composed.append(ComposedCondition(list(condition), label, config, bound))
+        composed.append(ComposedCondition(list(condition), label, config, bound, built))
     return composed

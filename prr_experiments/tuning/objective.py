@@ -1,9 +1,9 @@
 """The Optuna objective of ``prr-tune``, one for one condition or many.
 
 A trial proposes the controller's gains with the sampled-data cap of every condition
-(:func:`propose_gains`), runs the controller with them on each condition in turn (a copy of
-the condition's composition with the gains set,
-:meth:`.composition.ComposedCondition.with_gains`), and scores the mean
+(:func:`propose_gains`), runs the controller with them on each condition in turn (the
+condition's run with the controller built again with the gains set,
+:func:`.runs.run_trial`), and scores the mean
 over conditions of each condition's mean over replicates of ``|error|``, divided by the
 reference controller's error on the same condition and seeds when the study has a reference
 (:mod:`.normalization`). The torque excess over every condition and replicate is the
@@ -25,7 +25,7 @@ from prr_experiments.tuning.runs import (
     SIGNED_MAXIMA,
     ConditionResult,
     largest_magnitude,
-    run_condition,
+    run_trial,
 )
 from prr_experiments.tuning.sampled_cap import ConditionBound, suggest_gains
 
@@ -100,7 +100,7 @@ class TrialObjective:
         results: list[ConditionResult] = []
         self.simulation_s[trial.number] = 0.0
         for condition in self.conditions:
-            result = run_condition(condition.with_gains(gains), self.objective)
+            result = run_trial(condition, gains, self.objective)
             self.simulation_s[trial.number] += result.simulation_s
             if result.status != "completed":
                 return _failed(trial, condition, result)

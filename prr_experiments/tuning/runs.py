@@ -4,9 +4,10 @@ signed maxima, and the time its simulations took.
 A trial needs these few numbers of every replicate, not a ``prr-run`` job's whole record:
 :func:`run_condition` builds and simulates exactly as
 :func:`~prr_experiments.experiment.run_experiment` does and measures each replicate with the
-same :func:`~prr_experiments.metrics.run_metrics` (so the errors are the ones ``prr-run``
-writes), but skips what only a job's files use (the feedback decomposition, the bootstrap
-intervals of the replicate summary), which cost more than the simulations of a trial.
+same parts of :func:`~prr_experiments.metrics.run_metrics` (so the errors are the ones
+``prr-run`` writes), but skips what only a job's files use (the metrics the trial does not
+read, the feedback decomposition, the bootstrap intervals of the replicate summary), which
+cost more than the simulations of a trial.
 """
 
 from __future__ import annotations
@@ -19,10 +20,10 @@ from dataclasses import dataclass, field
 from omegaconf import DictConfig
 
 from prr_experiments.config.build import ConfigError
-from prr_experiments.experiment import build_experiment
-from prr_experiments.metrics import run_metrics
+from prr_experiments.experiment import BuiltExperiment, build_experiment, with_controller_of
+from prr_experiments.metrics import joint_metrics, pose_metrics, run_status, torque_metrics
 from prr_experiments.sim import execute, execute_replicates
-from prr_experiments.tuning.composition import compose, condition_label
+from prr_experiments.tuning.composition import ComposedCondition, compose, condition_label
 from prr_experiments.tuning.conditions import ConditionError
 from prr_experiments.tuning.normalization import check_references
 
@@ -63,13 +64,28 @@ def largest_magnitude(values: Sequence[float]) -> float:
     return max(values, key=abs)
 
 
+def trial_metrics(result, objective: str) -> dict[str, float | str | bool]:
+    """What a trial reads of one replicate: :func:`~prr_experiments.metrics.run_status`, the
+    pose and torque metrics (the signed maxima, the peak torque), and the rest of
+    :func:`~prr_experiments.metrics.run_metrics` only when ``objective`` is there; each value
+    the one ``run_metrics`` gives (they are its parts)."""
+    metrics = run_status(result)
+    if result.time.size == 0:
+        return metrics
+    metrics.update(pose_metrics(result))
+    metrics.update(torque_metrics(result))
+    if objective not in metrics:
+        metrics.update(joint_metrics(result))
+    return metrics
+
+
 def run_condition(config: DictConfig, objective: str) -> ConditionResult:
     """Build, simulate and measure the run ``config`` composes (every replicate).
 
     Parameters
     ----------
     config : omegaconf.DictConfig
-        A composed config (:func:`~prr_experiments.tuning.composition.with_gains`).
+        A composed config.
     objective : str
         The metric read from each replicate (a key of
         :func:`~prr_experiments.metrics.run_metrics`).
@@ -83,13 +99,31 @@ def run_condition(config: DictConfig, objective: str) -> ConditionResult:
         built = build_experiment(config)
     except ConfigError as error:
         return ConditionResult("invalid_config", str(error))
+    return _measured(built, objective)
+
+
+def run_trial(
+    condition: ComposedCondition, gains: dict[str, float], objective: str
+) -> ConditionResult:
+    """:func:`run_condition` of ``condition.with_gains(gains)``, the same numbers, with only
+    the controller built again from the condition's run built once
+    (:func:`~prr_experiments.experiment.with_controller_of`)."""
+    try:
+        built = with_controller_of(condition.built, condition.controller_with_gains(gains))
+    except ConfigError as error:
+        return ConditionResult("invalid_config", str(error))
+    return _measured(built, objective)
+
+
+def _measured(built: BuiltExperiment, objective: str) -> ConditionResult:
+    """Simulate every replicate of ``built`` and measure what a trial reads."""
     start = time.perf_counter()
     if built.settings.replicates == 1:
         results = [execute(built.setup)]
     else:
         results = execute_replicates(built.setup)
     simulation_s = time.perf_counter() - start
-    rows = [run_metrics(result) for result in results]
+    rows = [trial_metrics(result, objective) for result in results]
     for replicate, row in enumerate(rows):
         if row["status"] != "completed":
             where = f"replicate {replicate} of {len(rows)}: " if len(rows) > 1 else ""
