@@ -13,6 +13,8 @@ TARGETS = {
     "control_period_over_mujoco_step": 0.7,
     "sweep_job_total_overhead_ms": 25.0,
     "sweep_1000_s": 20.0,
+    "tune_trial_overhead_fraction": 0.10,
+    "first_compile_s": 30.0,
     "study_efficiency": 0.85,
     "study_start_s": 5.0,
 }
@@ -124,6 +126,12 @@ def _outside_core_rows(numbers: dict) -> list[str]:
         )
         lines.append(
             "  (numpy column of the sweep: runs x one numpy paper run / 2 cores, estimated)"
+        )
+    if "tune_trial_ms" in numbers:
+        lines.append(
+            f"{'prr-tune trial (ms)':34s}{numbers['tune_trial_ms']:12.1f}"
+            f"   (simulations {numbers['tune_trial_simulation_ms']:.1f}; A-S on robustness_train,"
+            f" {numbers['tune_trials']} trials, SQLite)"
         )
     if "study_s" in numbers:
         lines.append(

@@ -16,6 +16,8 @@ figure against issues 14 and 23's targets (:data:`prr_experiments.bench.report.T
   on-disk cache (measured in child processes, since this one has compiled already);
 * Hydra's composition of one job's config, and what a job of a serial value sweep costs
   beyond its simulation (:mod:`prr_experiments.bench.sweeps`);
+* ``prr-tune`` trials of A-S on the training conditions: the share of a trial that is not
+  simulation;
 * a sweep of ``--sweep-runs`` paper variants, and a 1,000-job value sweep with its report,
   through ``prr-run --multirun`` with the joblib launcher on 2 cores, wall time;
 * with ``--study``: the held-out robustness grid through joblib, its wall time, efficiency
@@ -50,6 +52,7 @@ from prr_experiments.bench.sweeps import (
     bench_study,
     bench_sweep,
     bench_sweep_1000,
+    bench_tune,
 )
 from prr_experiments.bench.timing import best_time
 from prr_experiments.control import as_controller
@@ -302,7 +305,9 @@ def bench_paper_run(robot, trajectory, references, controller_factory) -> dict:
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="prr-bench", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="prr-bench", description=" ".join(__doc__.split("\n\n")[1].split())
+    )
     parser.add_argument("--json", type=options.output_file, default=Path("outputs/bench.json"))
     parser.add_argument("--sweep-runs", type=options.integer(Integer(1, 100_000)), default=100)
     parser.add_argument("--no-sweep", action="store_true")
@@ -351,6 +356,7 @@ def main(argv: list[str] | None = None) -> None:
     numbers.update(bench_compose())
     if not args.no_first_run:
         numbers.update(bench_first_run())
+    numbers.update(bench_tune())
     if not args.no_sweep:
         numbers["sweeper"] = args.sweeper
         numbers.update(bench_job_overhead(numbers["hydra_compose_ms"], sweeper=args.sweeper))

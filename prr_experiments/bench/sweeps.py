@@ -2,6 +2,11 @@
 
 * ``first_run_*``: the first paper run of a new process, with compilation (empty numba cache)
   and from the on-disk cache (child processes, since this one has compiled already).
+* ``first_compile_s``: issue 23's name for ``first_run_compile_s`` (the same measurement).
+* ``tune_trial_*``: ``prr-tune`` trials of A-S on ``robustness_train`` (8 conditions x 5
+  robots, SQLite storage) in a child process: a trial's wall time, its simulations' time and
+  ``tune_trial_overhead_fraction``, the share of the trial that is not simulation
+  (:mod:`prr_experiments.tuning.overhead`; Optuna's storage writes included).
 * ``hydra_compose_ms``: one composition of the ``prr-run`` config through Hydra's compose API
   (``load_config``), in this process: what Hydra's own launchers paid twice per job.
 * ``sweep_job_*``: per job of a serial in-process value sweep (the basic launcher, 21
@@ -108,7 +113,33 @@ def bench_first_run() -> dict:
             imports, first = (float(value) for value in process.stdout.split()[-2:])
             out[f"first_run_{label}_s"] = first
             out[f"first_run_{label}_import_s"] = imports
+    out["first_compile_s"] = out["first_run_compile_s"]
     return out
+
+
+#: Times tuning trials in a child process (``prr_experiments.tuning`` is not bench's to import).
+TUNE = (
+    "import json; from prr_experiments.tuning.overhead import trial_overhead; "
+    "r = trial_overhead(trials={trials}); "
+    "print(json.dumps([sum(r.trial_s), sum(r.simulation_s), r.fraction]))"
+)
+
+
+def bench_tune(trials: int = 10) -> dict:
+    """``trials`` timed ``prr-tune`` trials (after an untimed first one, which loads the core)."""
+    process = subprocess.run(
+        [sys.executable, "-c", TUNE.format(trials=trials)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    trial_s, simulation_s, fraction = json.loads(process.stdout.splitlines()[-1])
+    return {
+        "tune_trials": trials,
+        "tune_trial_ms": trial_s / trials * 1e3,
+        "tune_trial_simulation_ms": simulation_s / trials * 1e3,
+        "tune_trial_overhead_fraction": fraction,
+    }
 
 
 def bench_compose(repeat: int = 10) -> dict:
