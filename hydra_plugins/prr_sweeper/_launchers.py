@@ -6,6 +6,7 @@ lines, job ids, joblib's keys), each job composed by the sweep's precomposed loa
 :class:`~.sweeper.PrrSweeper` runs their jobs through these (:func:`lean_launcher`).
 """
 
+import dataclasses
 import logging
 import os
 import pickle
@@ -79,16 +80,26 @@ class _SweepPayload:
 _RECEIVED: dict = {}
 
 
-def _execute_joblib_job(index: int, overrides: list, payload: _SweepPayload):
-    """One job in a joblib worker."""
+def _execute_joblib_job(index: int, overrides: list, payload: _SweepPayload) -> JobReturn:
+    """One job in a joblib worker; what it sends back is :func:`sent_back`."""
     if payload.path not in _RECEIVED:
         _RECEIVED.clear()  # one launch at a time per worker: keep only the newest
         with open(payload.path, "rb") as file:
             _RECEIVED[payload.path] = pickle.load(file)
     hydra_context, master_config, task_function, state = _RECEIVED[payload.path]
-    return execute_sweep_job(
+    returned = execute_sweep_job(
         index, overrides, hydra_context, master_config, task_function, joblib_id, state
     )
+    return sent_back(returned)
+
+
+def sent_back(returned: JobReturn) -> JobReturn:
+    """The job's result as a worker sends it to the sweep: without its configs (``cfg``,
+    ``hydra_cfg``), as the SLURM launcher's results are. The sweep reads only each job's
+    status and return value; pickling the two configs (the ``hydra`` view drags the whole
+    composition along) cost the worker about 5 ms a job and the process that feeds both
+    workers about 2.5 ms, as long as a paper run's simulation."""
+    return dataclasses.replace(returned, cfg=None, hydra_cfg=None)
 
 
 class PrrJoblibLauncher(JoblibLauncher):
