@@ -10,7 +10,8 @@ and dropped, and the Ctrl-C is lost.
 
 So the command lines install :func:`deferring_handler` (in :func:`interruptible`): a Ctrl-C
 is recorded, raised at once outside a compiled call, and inside one (:func:`compiled_calls`)
-raised as soon as the call returns. :func:`raise_if_interrupted` raises a recorded Ctrl-C at a
+raised as soon as the call returns; inside Optuna's loop, only at the safe points of
+:func:`only_at_safe_points`. :func:`raise_if_interrupted` raises a recorded Ctrl-C at a
 safe point, which also catches the one a callback swallowed. Without the handler (a notebook,
 a test, a worker thread) every function here does nothing, and Ctrl-C behaves as Python's.
 """
@@ -66,6 +67,18 @@ def interruptible() -> Iterator[None]:
 def compiled_calls() -> Iterator[None]:
     """A block of compiled calls that a Ctrl-C does not enter: it is raised when the block
     ends (or at a :func:`raise_if_interrupted` inside it)."""
+    with only_at_safe_points():
+        yield
+
+
+@contextmanager
+def only_at_safe_points() -> Iterator[None]:
+    """A block that a Ctrl-C enters only where it says so: a :func:`raise_if_interrupted`
+    inside it (or the end of a :func:`compiled_calls` there), else when the block ends.
+    ``prr-tune`` runs Optuna's loop so: a KeyboardInterrupt raised into Optuna's own
+    bookkeeping after a trial (its ``finally`` that records the trial's state) breaks it
+    (``UnboundLocalError: updated_state``, exit status 1 instead of 130), while one raised
+    inside the objective is a failed trial that Optuna records and raises on."""
     if not _installed():
         yield
         return

@@ -29,6 +29,7 @@ import optuna
 from prr_experiments.experiment import load_config
 from prr_experiments.io import storage_lock
 from prr_experiments.metrics import objective_names
+from prr_experiments.sim.interrupts import only_at_safe_points
 from prr_experiments.tuning.composition import ComposedCondition, compose_conditions
 from prr_experiments.tuning.conditions import ConditionError
 from prr_experiments.tuning.dashboard import DASHBOARD_ATTRIBUTES, dashboard_attributes
@@ -280,7 +281,9 @@ def tune(
     (:func:`open_study`); ``progress_bar`` shows Optuna's bar (trials done, time elapsed and
     left) on stderr."""
     study, objective = open_study(spec, storage, name, seed)
-    study.optimize(objective, n_trials=trials, show_progress_bar=progress_bar)
+    # A Ctrl-C lands in the objective (a failed trial), never in Optuna's own bookkeeping.
+    with only_at_safe_points():
+        study.optimize(objective, n_trials=trials, show_progress_bar=progress_bar)
     return study
 
 
@@ -305,7 +308,8 @@ def run_worker(study_name: str, storage: str, trials: int, seed: int) -> int:
     study = optuna.load_study(
         study_name=study_name, storage=storage, sampler=optuna.samplers.TPESampler(seed=seed)
     )
-    study.optimize(make_objective(study), n_trials=trials)
+    with only_at_safe_points():
+        study.optimize(make_objective(study), n_trials=trials)
     return len(study.trials)
 
 

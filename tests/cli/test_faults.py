@@ -15,9 +15,11 @@ import os
 import resource
 import shutil
 import signal
+import sqlite3
 import subprocess
 import time
 from collections.abc import Callable
+from contextlib import closing
 from pathlib import Path
 
 import optuna
@@ -169,9 +171,16 @@ def test_ctrl_c_ends_prr_tune_within_5_s_and_the_same_command_continues_the_stud
     process = _start("prr-tune", [*TUNE, "--trials", "200", "--storage", storage], tmp_path)
 
     def two_done() -> bool:
+        # Read the file only, never through Optuna: opening the storage while prr-tune creates
+        # it would create its tables too, and one of the two creations then fails.
+        database = tmp_path / "tune.db"
+        if not database.exists():
+            return False
         try:
-            return any(len(_complete(t)) >= 2 for t in _trials(storage).values())
-        except Exception:  # noqa: BLE001 - the database is still being created
+            with closing(sqlite3.connect(f"file:{database}?mode=ro", uri=True)) as connection:
+                query = "SELECT count(*) FROM trials WHERE state = 'COMPLETE'"
+                return connection.execute(query).fetchone()[0] >= 2
+        except sqlite3.Error:  # its tables are still being created
             return False
 
     _wait_for(two_done, process)

@@ -10,6 +10,7 @@ from prr_experiments.sim.interrupts import (
     compiled_calls,
     deferring_handler,
     interruptible,
+    only_at_safe_points,
     raise_if_interrupted,
 )
 
@@ -64,3 +65,20 @@ def test_a_nested_block_keeps_the_outer_record():
         assert signal.getsignal(signal.SIGINT) is deferring_handler
         with pytest.raises(KeyboardInterrupt):
             raise_if_interrupted()
+
+
+def test_inside_optunas_loop_a_ctrl_c_lands_only_at_a_safe_point():
+    """prr-tune's ``study.optimize``: Optuna's bookkeeping runs to its end; the Ctrl-C comes
+    at the next safe point (a trial's start, a compiled call's end), or when the loop ends."""
+    reached = []
+    with interruptible(), pytest.raises(KeyboardInterrupt), only_at_safe_points():
+        signal.raise_signal(signal.SIGINT)
+        reached.append("the bookkeeping after the signal")
+        with compiled_calls():  # the next trial's simulation: raised as it returns
+            reached.append("the simulation")
+        reached.append("never")
+    assert reached == ["the bookkeeping after the signal", "the simulation"]
+    with interruptible(), pytest.raises(KeyboardInterrupt), only_at_safe_points():
+        signal.raise_signal(signal.SIGINT)
+        reached.append("the loop's last bookkeeping")  # raised when the loop ends
+    assert reached[-1] == "the loop's last bookkeeping"
