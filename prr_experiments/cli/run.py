@@ -8,6 +8,7 @@ finished; Ctrl-C exits with status 130, saying how to continue a sweep."""
 
 from __future__ import annotations
 
+import gc
 import math
 import os
 import shutil
@@ -218,7 +219,25 @@ def hydra_main(cfg: DictConfig) -> float:
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
     sweep_dir = Path(hydra_cfg.sweep.dir) if multirun else None
     with interruptible():  # a joblib worker's own process installs it here
-        return run_job(cfg, Path(hydra_cfg.runtime.output_dir), multirun, sweep_dir)
+        objective = run_job(cfg, Path(hydra_cfg.runtime.output_dir), multirun, sweep_dir)
+    if multirun:
+        freeze_after_first_job()
+    return objective
+
+
+def freeze_after_first_job() -> None:
+    """Once per process, after its first job of a sweep: ``gc.freeze()``. That job loaded the
+    compiled core (numba's dispatchers and types: hundreds of thousands of objects that live
+    as long as the process); frozen, every later full collection skips them. Unfrozen, one
+    such collection every 20-odd jobs of a serial paper sweep took about 110 ms (about 4 ms a
+    job). Whatever cyclic garbage the first job left stays too (a few objects)."""
+    if not _FROZEN:
+        gc.freeze()
+        _FROZEN.append(True)
+
+
+#: Whether :func:`freeze_after_first_job` has frozen this process's objects.
+_FROZEN: list[bool] = []
 
 
 #: Exit statuses: bad input; outputs that cannot be written; interrupted (128 + SIGINT).

@@ -1,3 +1,4 @@
+import gc
 import json
 import subprocess
 
@@ -5,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from prr_experiments.cli import run
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.published import TABLE_2
 from tests.cli.conftest import BIN
@@ -176,3 +178,19 @@ def test_timeseries_parquet_holds_the_result_table(robot, tmp_path):
     pd.testing.assert_frame_equal(
         pd.read_parquet(tmp_path / "timeseries.parquet"), result.to_dataframe()
     )
+
+
+def test_a_sweep_process_freezes_its_long_lived_objects_once(monkeypatch):
+    """After a process's first sweep job, the objects alive then (the loaded core) are out of
+    every later full collection's way; later jobs do not freeze their own objects."""
+    monkeypatch.setattr(run, "_FROZEN", [])
+    gc.unfreeze()
+    try:
+        run.freeze_after_first_job()
+        frozen = gc.get_freeze_count()
+        assert frozen > 0
+        later = [[index] for index in range(1000)]  # a later job's objects (tracked lists)
+        run.freeze_after_first_job()
+        assert gc.get_freeze_count() == frozen and len(later) == 1000
+    finally:
+        gc.unfreeze()
