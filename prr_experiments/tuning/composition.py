@@ -1,4 +1,5 @@
-"""The tuned conditions composed once per study, and each trial's gains set on a copy.
+"""The tuned conditions composed and built once per study, and each trial's gains set on a
+copy of the controller's config.
 
 A Hydra composition costs several times a run of a training condition (about 0.2 s, against
 a few ms to a few tens of ms a simulation), and a trial differs from the composition of its
