@@ -231,13 +231,8 @@ def freeze_after_first_job() -> None:
     as long as the process); frozen, every later full collection skips them. Unfrozen, one
     such collection every 20-odd jobs of a serial paper sweep took about 110 ms (about 4 ms a
     job). Whatever cyclic garbage the first job left stays too (a few objects)."""
-    if not _FROZEN:
+    if gc.get_freeze_count() == 0:
         gc.freeze()
-        _FROZEN.append(True)
-
-
-#: Whether :func:`freeze_after_first_job` has frozen this process's objects.
-_FROZEN: list[bool] = []
 
 
 #: Exit statuses: bad input; outputs that cannot be written; interrupted (128 + SIGINT).

@@ -119,19 +119,16 @@ def replicate_records(
 
 
 def with_controllers(
-    replicates: Sequence[Replicate],
-    controllers: Sequence[Controller],
-    settings: SimSettings,
-    payload: PayloadSettings,
+    replicates: Sequence[Replicate], controllers: Sequence[Controller], settings: SimSettings
 ) -> tuple[Replicate, ...]:
     """``replicates`` with their controllers replaced by ``controllers`` (one, or one per
-    replicate) and each controller's run parameters derived again, as
-    :func:`replicate_records` derives them; the plants, sensors and draws are kept (they do
-    not depend on the controller)."""
+    replicate) and each controller's run parameters derived again from its replicate's plant
+    (its payload schedule and friction), as :func:`replicate_records` derives them; the
+    plants, sensors and draws are kept (they do not depend on the controller)."""
     changed = []
     for position, replicate in enumerate(replicates):
         own = controllers[position] if len(controllers) > 1 else controllers[0]
-        schedule = payload_schedule(replicate.robot, payload, settings.control_period)
-        params = _run_params(own, settings, schedule, replicate.plant.friction)
+        plant = replicate.plant
+        params = _run_params(own, settings, plant.payload, plant.friction)
         changed.append(replace(replicate, controller=own, params=params))
     return tuple(changed)

@@ -283,7 +283,7 @@ def with_controller(setup: RunSetup, controller: Controller | Sequence[Controlle
         As :func:`prepare_run`: the controllers' count or period does not fit ``setup``.
     """
     controllers = _checked_controllers(controller, setup.settings)
-    replicates = with_controllers(setup.replicates, controllers, setup.settings, setup.payload)
+    replicates = with_controllers(setup.replicates, controllers, setup.settings)
     return replace(
         setup, controller=controllers[0], params=replicates[0].params, replicates=replicates
     )

@@ -81,11 +81,3 @@ def trial_overhead(
             [trial.duration.total_seconds() for trial in timed],
             [objective.simulation_s[trial.number] for trial in timed],
         )
-
-
-def tune_trial_overhead_fraction(
-    controller: str = "as", experiment: str = "robustness_train", trials: int = 5, seed: int = 7
-) -> float:
-    """``prr-bench``'s ``tune_trial_overhead_fraction``: :attr:`TrialOverhead.fraction` of
-    :func:`trial_overhead` (target <= 0.10)."""
-    return trial_overhead(controller, experiment, trials, seed).fraction

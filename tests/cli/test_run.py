@@ -180,10 +180,9 @@ def test_timeseries_parquet_holds_the_result_table(robot, tmp_path):
     )
 
 
-def test_a_sweep_process_freezes_its_long_lived_objects_once(monkeypatch):
+def test_a_sweep_process_freezes_its_long_lived_objects_once():
     """After a process's first sweep job, the objects alive then (the loaded core) are out of
     every later full collection's way; later jobs do not freeze their own objects."""
-    monkeypatch.setattr(run, "_FROZEN", [])
     gc.unfreeze()
     try:
         run.freeze_after_first_job()
