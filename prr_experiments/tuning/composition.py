@@ -5,22 +5,21 @@ A Hydra composition costs several times a run of a training condition (about 0.2
 a few ms to a few tens of ms a simulation), and a trial differs from the composition of its
 condition only in the tuned gains. Each condition is therefore composed once, with the tuned
 controller at its documented gains, checked as ``prr-run`` checks its command line, and built
-once for its sampled-data bound (:mod:`.sampled_cap`); a trial copies that composition and sets its
-``controller.<gain>`` values, which gives exactly the config Hydra would compose with the
-``controller.<gain>=<value>`` overrides added (``tests/tuning/test_composition.py``). The copy
-is unpickled from the composition pickled once (OmegaConf configs pickle with their schema
-and flags): about 1 ms, against 6-7 ms for ``copy.deepcopy`` of the same config. A trial's run
-is built from the condition's run built once (:attr:`ComposedCondition.built`), with only the
-controller built again (:func:`~prr_experiments.experiment.with_controller_of`) from a copy of
-the composition's controller node (:meth:`ComposedCondition.controller_with_gains`): the rest
-(the reference and its checks, the plants of the population's robots) does not depend on the
-gains and cost most of a trial's time beyond its simulations.
+once (:attr:`ComposedCondition.built`), which also gives its sampled-data bound
+(:mod:`.sampled_cap`). A trial copies the composition's controller node and sets its
+``controller.<gain>`` values (:meth:`ComposedCondition.controller_with_gains`): the node
+Hydra would compose with the ``controller.<gain>=<value>`` overrides added, the rest of
+that composition being the condition's own (``tests/tuning/test_composition.py``). Its run is
+the condition's run with only the controller built again
+(:func:`~prr_experiments.experiment.with_controller_of`; bit for bit the run built from
+Hydra's composition afresh, ``tests/tuning/test_runs.py``): the rest (the reference and its
+checks, the plants of the population's robots) does not depend on the gains and cost most
+of a trial's time beyond its simulations.
 """
 
 from __future__ import annotations
 
 import copy
-import pickle
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -49,7 +48,7 @@ class ComposedCondition:
         How messages name it (:func:`condition_label`).
     config : omegaconf.DictConfig
         Its composition with the tuned controller at its documented gains; never modified
-        (:meth:`with_gains` copies it).
+        (:meth:`controller_with_gains` copies its controller).
     bound : ConditionBound
         The controller's settings and the worst pose, which cap the sampled gains.
     built : BuiltExperiment
@@ -61,30 +60,18 @@ class ComposedCondition:
     config: DictConfig
     bound: ConditionBound
     built: BuiltExperiment = field(repr=False, compare=False)
-    _pickled: bytes = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self):
-        object.__setattr__(self, "_pickled", pickle.dumps(self.config, pickle.HIGHEST_PROTOCOL))
 
     def controller_with_gains(self, gains: dict[str, float]) -> DictConfig:
-        """A copy of :attr:`config`'s ``controller`` node with each of ``gains`` set: the
-        ``controller`` of :meth:`with_gains` (``tests/tuning/test_runs.py``), without copying
-        the rest of the config, which a trial's run does not read again
+        """A copy of :attr:`config`'s ``controller`` node with each of ``gains`` set (floats,
+        SI): the ``controller`` of the config that composing the condition with
+        ``controller.<gain>=<value>`` overrides added gives. The rest of the config is not
+        copied: a trial's run does not read it again
         (:func:`~prr_experiments.experiment.with_controller_of`). The copy keeps the
         composition as its parent (never written), so it reads its flags from there."""
         controller = copy.deepcopy(self.config.controller)
         for gain, value in gains.items():
             controller[gain] = float(value)
         return controller
-
-    def with_gains(self, gains: dict[str, float]) -> DictConfig:
-        """A copy of :attr:`config` with ``controller.<gain>`` set to each of ``gains``
-        (floats, SI): the config that composing the condition with ``controller.<gain>=<value>``
-        overrides added gives."""
-        config = pickle.loads(self._pickled)
-        for gain, value in gains.items():
-            OmegaConf.update(config, f"controller.{gain}", float(value), merge=False)
-        return config
 
 
 def condition_label(index: int, condition: Sequence[str]) -> str:
@@ -109,8 +96,9 @@ def compose(overrides: Sequence[str], label: str) -> DictConfig:
     raise ConditionError(f"condition {label} is not allowed: {problem}")
 
 
-def sampled_data_bound(config: DictConfig, built: BuiltExperiment | None = None) -> ConditionBound:
-    """What caps the sampled gains on the run ``config`` composes: its controller's settings
+def sampled_data_bound(config: DictConfig, built: BuiltExperiment) -> ConditionBound:
+    """What caps the sampled gains on the run ``config`` composes (``built``, its
+    :func:`~prr_experiments.experiment.build_experiment`): its controller's settings
     and, among :data:`BOUND_POSES` poses of its reference, the worst one for the controller
     at its documented gains (``docs/controllers.md``, "In prr-tune"). The plant is the
     robot without a payload (a payload only adds mass, which raises the limit) and the model
@@ -118,15 +106,10 @@ def sampled_data_bound(config: DictConfig, built: BuiltExperiment | None = None)
 
     Raises
     ------
-    ConfigError
-        If the config is bad input (the checks of
-        :func:`~prr_experiments.experiment.build_experiment`; ``built``: the run it builds,
-        when built already).
     ValueError
         If the controller has no linearized feedback, or is a composed law on a base its
         search space does not hold (:data:`~.search_spaces.SEARCHED_BASE`).
     """
-    built = build_experiment(config) if built is None else built
     references = built.setup.reference_array
     poses = references[:: max(1, len(references) // BOUND_POSES)]
     controller = built.controller

@@ -105,9 +105,9 @@ def run_condition(config: DictConfig, objective: str) -> ConditionResult:
 def run_trial(
     condition: ComposedCondition, gains: dict[str, float], objective: str
 ) -> ConditionResult:
-    """:func:`run_condition` of ``condition.with_gains(gains)``, the same numbers, with only
-    the controller built again from the condition's run built once
-    (:func:`~prr_experiments.experiment.with_controller_of`)."""
+    """:func:`run_condition` of the condition composed with ``controller.<gain>=<value>``
+    overrides, the same numbers, with only the controller built again from the condition's
+    run built once (:func:`~prr_experiments.experiment.with_controller_of`)."""
     try:
         built = with_controller_of(condition.built, condition.controller_with_gains(gains))
     except ConfigError as error:

@@ -1,5 +1,6 @@
 """A trial's config is its condition's composition, made once per study, with the trial's
-gains set: exactly the config Hydra composes with ``controller.<gain>=<value>`` overrides."""
+gains set on a copy of its controller: exactly the config Hydra composes with
+``controller.<gain>=<value>`` overrides."""
 
 import math
 
@@ -59,7 +60,18 @@ def test_a_trials_config_is_hydras_composition_with_the_gains(controller, condit
             gains = _random_gains(controller, rng)
             overrides = [f"controller.{name}={value!r}" for name, value in gains.items()]
             hydras = load_config([*condition, f"controller={controller}", *overrides])
-            assert_same_config(cached.with_gains(gains), hydras)
+            # The trial's config: its controller node, and the condition's composition for
+            # every other key.
+            assert_same_config(cached.controller_with_gains(gains), hydras.controller)
+            assert list(cached.config) == list(hydras)
+            for key in hydras:
+                ours, theirs = cached.config._get_node(key), hydras._get_node(key)
+                if key == "controller":
+                    continue
+                if isinstance(theirs, DictConfig | ListConfig):
+                    assert_same_config(ours, theirs)
+                else:  # a top-level value: the same value, node type and optionality
+                    assert list(_nodes(ours)) == list(_nodes(theirs)) and ours == theirs
         assert OmegaConf.to_yaml(cached.config) == before  # the cached composition untouched
         assert_same_config(cached.config, load_config([*condition, f"controller={controller}"]))
 

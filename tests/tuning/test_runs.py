@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from prr_experiments.experiment import build_experiment, with_controller_of
+from prr_experiments.experiment import build_experiment, load_config, with_controller_of
 from prr_experiments.metrics import run_metrics
 from prr_experiments.sim import execute_replicates
 from prr_experiments.tuning.composition import compose_conditions
@@ -52,7 +52,8 @@ def test_a_trials_run_is_the_run_built_afresh_bit_for_bit(controller, conditions
     for condition in compose_conditions(controller, conditions):
         for _ in range(2):  # two trials in a row: the second sees nothing of the first
             gains = _random_gains(controller, rng)
-            config = condition.with_gains(gains)
+            overrides = [f"controller.{name}={value!r}" for name, value in gains.items()]
+            config = load_config([*condition.overrides, f"controller={controller}", *overrides])
             node = condition.controller_with_gains(gains)
             assert_same_config(node, config.controller)
             fresh = build_experiment(config)
@@ -78,7 +79,7 @@ def test_a_trials_run_is_the_run_built_afresh_bit_for_bit(controller, conditions
 
 def test_a_bad_gain_is_the_trials_invalid_config_with_the_checks_message():
     (condition,) = compose_conditions("pd", [[]])
-    config = condition.with_gains({"K_p": -1.0, "K_d": 100.0})
+    config = load_config(["controller=pd", "controller.K_p=-1.0", "controller.K_d=100.0"])
     result = run_trial(condition, {"K_p": -1.0, "K_d": 100.0}, "position_err_rms_mm")
     expected = run_condition(config, "position_err_rms_mm")
     assert result.status == expected.status == "invalid_config"
