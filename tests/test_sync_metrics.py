@@ -59,7 +59,10 @@ def test_equal_leg_errors_are_no_leg_synchronization_error():
     np.testing.assert_array_equal(leg_synchronization_error(sizes * np.ones(3)), 0.0)
     e = RNG.normal(size=(20, 3))
     expected = 2 * e - np.roll(e, -1, axis=1) - np.roll(e, 1, axis=1)  # (L e)_i, Sun 2003
-    np.testing.assert_allclose(leg_synchronization_error(e), expected, rtol=1e-14)
+    # Summed in another order than the metric's: equal to rounding of the terms' size (an
+    # entry that cancels to near 0 can differ by an ulp of its terms, not of itself).
+    rounding = 1e-14 * np.abs(e).max()
+    np.testing.assert_allclose(leg_synchronization_error(e), expected, rtol=1e-14, atol=rounding)
     # One leg off by d: |L e| = d |(2, -1, -1)| = sqrt(6) d.
     one = np.array([[0.0, 2e-4, 0.0]])
     assert np.linalg.norm(leg_synchronization_error(one)) == pytest.approx(np.sqrt(6) * 2e-4)
