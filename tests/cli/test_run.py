@@ -190,6 +190,9 @@ def test_a_sweep_process_freezes_its_long_lived_objects_once():
         assert frozen > 0
         later = [[index] for index in range(1000)]  # a later job's objects (tracked lists)
         run.freeze_after_first_job()
-        assert gc.get_freeze_count() == frozen and len(later) == 1000
+        # Still in the collector's generations, not frozen (the freeze count itself moves by
+        # an object or two as frozen objects die and the interpreter runs).
+        collected = {id(obj) for generation in (0, 1, 2) for obj in gc.get_objects(generation)}
+        assert all(id(one) in collected for one in later)
     finally:
         gc.unfreeze()
