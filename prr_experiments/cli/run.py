@@ -225,14 +225,22 @@ def hydra_main(cfg: DictConfig) -> float:
     return objective
 
 
+#: Whether this process froze its objects already (:func:`freeze_after_first_job`). A flag,
+#: not ``gc.get_freeze_count()``: that walks every frozen object, 15 ms a call once the core
+#: is loaded (about 210,000 objects), a third of a paper job's whole cost beyond its physics.
+_frozen_after_first_job = False
+
+
 def freeze_after_first_job() -> None:
     """Once per process, after its first job of a sweep: ``gc.freeze()``. That job loaded the
     compiled core (numba's dispatchers and types: hundreds of thousands of objects that live
     as long as the process); frozen, every later full collection skips them. Unfrozen, one
     such collection every 20-odd jobs of a serial paper sweep took about 110 ms (about 4 ms a
     job). Whatever cyclic garbage the first job left stays too (a few objects)."""
-    if gc.get_freeze_count() == 0:
+    global _frozen_after_first_job
+    if not _frozen_after_first_job:
         gc.freeze()
+        _frozen_after_first_job = True
 
 
 #: Exit statuses: bad input; outputs that cannot be written; interrupted (128 + SIGINT).

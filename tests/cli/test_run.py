@@ -180,10 +180,11 @@ def test_timeseries_parquet_holds_the_result_table(robot, tmp_path):
     )
 
 
-def test_a_sweep_process_freezes_its_long_lived_objects_once():
+def test_a_sweep_process_freezes_its_long_lived_objects_once(monkeypatch):
     """After a process's first sweep job, the objects alive then (the loaded core) are out of
     every later full collection's way; later jobs do not freeze their own objects."""
     gc.unfreeze()
+    monkeypatch.setattr(run, "_frozen_after_first_job", False)  # as in a fresh process
     try:
         run.freeze_after_first_job()
         frozen = gc.get_freeze_count()
