@@ -111,6 +111,12 @@ def _outside_core_rows(numbers: dict) -> list[str]:
             f"   (simulation {numbers['sweep_job_simulation_ms']:.1f}, everything else"
             f" {numbers['sweep_job_total_overhead_ms']:.1f}: Hydra, composition, files, logging)"
         )
+        if "sweep_job_difference_ms" in numbers:
+            lines.append(
+                f"{'  ... as (wall(21) - wall(1)) / 20':34s}"
+                f"{numbers['sweep_job_difference_ms']:12.1f}"
+                "   (the former figure: a sweep's one-off costs counted as the jobs')"
+            )
     if "sweep_1000_s" in numbers:
         label = f"{numbers['sweep_1000_runs']}-run value sweep, joblib x2 (s)"
         lines.append(

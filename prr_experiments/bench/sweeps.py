@@ -9,14 +9,19 @@
   (:mod:`prr_experiments.tuning.overhead`; Optuna's storage writes included).
 * ``hydra_compose_ms``: one composition of the ``prr-run`` config through Hydra's compose API
   (``load_config``), in this process: what Hydra's own launchers paid twice per job.
-* ``sweep_job_*``: per job of a serial in-process value sweep (the basic launcher, 21
-  ``payload.mass`` values), ``(wall(N jobs) - wall(1 job)) / (N - 1)`` (so the process start,
-  the imports and the sweep's one composition cancel), and its simulation (the compiled loop,
-  timed here); ``sweep_job_total_overhead_ms`` is the difference: everything else a job costs
-  (its config, Hydra's job bookkeeping, the ``.hydra`` files, logging, setup, metrics,
-  outputs, callbacks). ``sweep_job_overhead_ms`` and ``sweep_job_overhead_beyond_hydra_ms``
-  subtract one and two ``hydra_compose_ms`` from it, as issue 14 judged it when Hydra composed
-  every job twice (with prr-run's sweeper they go negative: a job is no composition).
+* ``sweep_job_*``: per job of a serial value sweep (the basic launcher, 61 ``payload.mass``
+  values): ``sweep_job_ms`` is the median time from one job's ``metrics.json`` (written last)
+  to the next one's, the whole cycle of a job (its log line, config, ``.hydra`` files,
+  logging, setup, simulation, metrics, outputs, callbacks), its simulation (the compiled loop)
+  timed here; ``sweep_job_total_overhead_ms`` is the difference: everything a job costs beyond
+  its physics. The process start, the imports, the first job's loading of the core and the
+  end-of-sweep report are not a job's (the 1,000-job sweep below includes them). Measured
+  before as ``(wall(21 jobs) - wall(1 job)) / 20`` (kept as ``sweep_job_difference_ms``):
+  that also divided among the jobs what a sweep of 21 costs once and a sweep of one does not
+  (mostly its end-of-sweep report: 1.8 s for 21 jobs, 1.1 s for one, on 2026-12-22), 10-20
+  ms a job more than the jobs' own cycle, by how much depending on N. ``sweep_job_overhead_ms`` and ``sweep_job_overhead_beyond_hydra_ms``
+  subtract one and two ``hydra_compose_ms``, as issue 14 judged it when Hydra composed every
+  job twice (with prr-run's sweeper they go negative: a job is no composition).
 * ``sweep_*``: ``--sweep-runs`` paper variants (payload x control rate) through joblib on 2
   cores, wall time; ``sweep_1000_*``: a 1,000-job value sweep of the paper run
   (``controller.K_r``), joblib on 2 cores, its end-of-sweep report included.
@@ -32,10 +37,12 @@ from __future__ import annotations
 
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from itertools import pairwise
 from pathlib import Path
 
 from prr_experiments.bench.timing import best_time
@@ -154,29 +161,46 @@ def bench_compose(repeat: int = 10) -> dict:
     return {"hydra_compose_ms": min(times) * 1e3}
 
 
-def bench_job_overhead(compose_ms: float, jobs: int = 21, sweeper: str = "prr") -> dict:
+def job_cycle_s(folder: Path) -> float:
+    """The median time (s) from one job's ``metrics.json`` to the next one's in the serial
+    sweep ``folder`` (its job directories named by job number; the first job, which loads the
+    core, has no predecessor and is left out)."""
+    jobs = sorted((p for p in folder.iterdir() if p.name.isdigit()), key=lambda p: int(p.name))
+    finished = [(job / "metrics.json").stat().st_mtime for job in jobs]
+    if len(finished) < 3:
+        raise ValueError(f"{folder} holds {len(finished)} finished jobs; a cycle needs 3")
+    return statistics.median(b - a for a, b in pairwise(finished))
+
+
+def bench_job_overhead(compose_ms: float, jobs: int = 61, sweeper: str = "prr") -> dict:
     """Per-job cost of a serial value sweep of paper runs, and its parts (module docstring)."""
     from prr_experiments.experiment import build_experiment, load_config
     from prr_experiments.sim.simulate import execute
 
     masses = ",".join(f"{0.05 * k:g}" for k in range(jobs))
+    few = ",".join(f"{0.05 * k:g}" for k in range(21))
     # The least of two tries of each: one slow try (another process on the machine) would
-    # otherwise move the difference by tens of milliseconds a job.
+    # otherwise move the figures by milliseconds a job.
+    cycles = []
     with tempfile.TemporaryDirectory() as root:
+        for t in range(2):
+            folder = Path(root, f"many{t}")
+            _multirun([f"payload.mass={masses}"], folder, [], sweeper)
+            cycles.append(job_cycle_s(folder))
         one = min(
             _multirun(["payload.mass=0"], Path(root, f"one{t}"), [], sweeper) for t in range(2)
         )
-        many = min(
-            _multirun([f"payload.mass={masses}"], Path(root, f"many{t}"), [], sweeper)
-            for t in range(2)
+        twenty_one = min(
+            _multirun([f"payload.mass={few}"], Path(root, f"few{t}"), [], sweeper) for t in range(2)
         )
-    per_job = (many - one) / (jobs - 1)
+    per_job = min(cycles)
     setup = build_experiment(load_config(["output.figures=false"])).setup
     execute(setup)
     simulation = best_time(lambda: execute(setup))
     total = per_job * 1e3 - simulation * 1e3
     return {
         "sweep_job_ms": per_job * 1e3,
+        "sweep_job_difference_ms": (twenty_one - one) / 20 * 1e3,
         "sweep_job_simulation_ms": simulation * 1e3,
         "sweep_job_total_overhead_ms": total,
         "sweep_job_overhead_ms": total - compose_ms,
