@@ -19,9 +19,10 @@
   before as ``(wall(21 jobs) - wall(1 job)) / 20`` (kept as ``sweep_job_difference_ms``):
   that also divided among the jobs what a sweep of 21 costs once and a sweep of one does not
   (mostly its end-of-sweep report: 1.8 s for 21 jobs, 1.1 s for one, on 2026-12-22), 10-20
-  ms a job more than the jobs' own cycle, by how much depending on N. ``sweep_job_overhead_ms`` and ``sweep_job_overhead_beyond_hydra_ms``
-  subtract one and two ``hydra_compose_ms``, as issue 14 judged it when Hydra composed every
-  job twice (with prr-run's sweeper they go negative: a job is no composition).
+  ms a job more than the jobs' own cycle, by how much depending on N.
+  ``sweep_job_overhead_ms`` and ``sweep_job_overhead_beyond_hydra_ms`` subtract one and two
+  ``hydra_compose_ms``, as issue 14 judged it when Hydra composed every job twice (with
+  prr-run's sweeper they go negative: a job is no composition).
 * ``sweep_*``: ``--sweep-runs`` paper variants (payload x control rate) through joblib on 2
   cores, wall time; ``sweep_1000_*``: a 1,000-job value sweep of the paper run
   (``controller.K_r``), joblib on 2 cores, its end-of-sweep report included.
