@@ -32,7 +32,7 @@ from prr_experiments.io import write_figure, write_json, write_parquet
 from prr_experiments.metrics import objective_names
 from prr_experiments.overrides import COMPOSITION_ERRORS, check_overrides, explain
 from prr_experiments.published import TABLE_2, TABLE_2_SOURCE
-from prr_experiments.sim.interrupts import interruptible
+from prr_experiments.sim.interrupts import interruptible, raise_if_interrupted
 
 
 def register_plugins() -> None:
@@ -155,6 +155,10 @@ def _run_and_write(cfg: DictConfig, run_dir: Path, multirun: bool) -> dict | Non
             # Ctrl-C inside a compiled call arrives as a SystemError caused by it: the job was
             # interrupted, not failed (no metrics.json: resume reruns it).
             raise error.__cause__ from None
+        # A Ctrl-C recorded during the job that surfaced as some other error (one landing in
+        # the return of a compiled call outside the loop, first_bad_pose's, was a SystemError
+        # without it as its cause, and the job "failed"): interrupted too.
+        raise_if_interrupted()
         if not multirun:
             raise
         metrics = {"status": "failed", "reason": repr(error)}

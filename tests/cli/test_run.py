@@ -1,5 +1,6 @@
 import gc
 import json
+import signal
 import subprocess
 
 import numpy as np
@@ -9,6 +10,7 @@ import pytest
 from prr_experiments.cli import run
 from prr_experiments.experiment import load_config, run_experiment
 from prr_experiments.published import TABLE_2
+from prr_experiments.sim.interrupts import compiled_calls, interruptible
 from tests.cli.conftest import BIN
 
 
@@ -197,3 +199,33 @@ def test_a_sweep_process_freezes_its_long_lived_objects_once(monkeypatch):
         assert all(id(one) in collected for one in later)
     finally:
         gc.unfreeze()
+
+
+def _failing_run(ctrl_c: bool):
+    """A run that fails the way a Ctrl-C landing in a compiled call's return made it fail:
+    a SystemError without the KeyboardInterrupt as its cause."""
+
+    def failing(cfg):
+        with compiled_calls():
+            if ctrl_c:
+                signal.raise_signal(signal.SIGINT)  # recorded, not raised, in a compiled call
+            raise SystemError("CPUDispatcher(first_bad_pose) returned a result with an error set")
+
+    return failing
+
+
+def test_a_job_whose_error_follows_a_ctrl_c_is_interrupted_not_failed(monkeypatch, tmp_path):
+    monkeypatch.setattr(run, "run_experiment", _failing_run(ctrl_c=True))
+    cfg = load_config(["output.figures=false"])
+    with interruptible(), pytest.raises(KeyboardInterrupt):
+        run._run_and_write(cfg, tmp_path, multirun=True)
+    assert not (tmp_path / "metrics.json").exists()  # unfinished: resume=true reruns it
+
+
+def test_a_job_that_fails_without_a_ctrl_c_is_failed_with_its_reason(monkeypatch, tmp_path):
+    monkeypatch.setattr(run, "run_experiment", _failing_run(ctrl_c=False))
+    cfg = load_config(["output.figures=false"])
+    with interruptible():
+        metrics = run._run_and_write(cfg, tmp_path, multirun=True)
+    assert metrics["status"] == "failed" and "SystemError" in metrics["reason"]
+    assert json.loads((tmp_path / "metrics.json").read_text()) == metrics
