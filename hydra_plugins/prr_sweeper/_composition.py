@@ -89,13 +89,16 @@ class PrecomposedConfigLoader(ConfigLoader):
         self._cache = _Cache()
         self._parser = None
         self._composer = None
+        self._merged: dict = {}  # a pickled loader's kept merges, for its composer
 
     def __getstate__(self) -> dict:
-        return {"loader": self.loader, "compositions": self._cache.compositions}
+        merged = {} if self._composer is None else self._composer.kept_merges()
+        return {"loader": self.loader, "compositions": self._cache.compositions, "merged": merged}
 
     def __setstate__(self, state: dict) -> None:
         self.__init__(state["loader"])
         self._cache.compositions = dict(state["compositions"])
+        self._merged = dict(state.get("merged", {}))
 
     # -- the cache -----------------------------------------------------------------------------
 
@@ -178,9 +181,28 @@ class PrecomposedConfigLoader(ConfigLoader):
                 errors[key] = error
         return errors
 
+    def check_sweep(self, keys) -> dict:
+        """What a sweep composes before its first job: the group compositions of the fewest of
+        ``keys`` (in a greedy count) that together name every group override and primary
+        config of them (:func:`covering`, the first job's key first), or of every key where one
+        of those fails (then every failing key is known before the first job). Returns each
+        failing key's error. A key left out is composed where its first job runs (the worker,
+        the array task, this process for the basic launcher); its error, which only a
+        combination of options that each compose could have, is that job's ``invalid_config``.
+
+        Composing every combination up front took a 384-combination study 21 s before its
+        first job, one core working (about 50 ms a composition); every option is still
+        composed before the first job, and a typo in one still refuses its jobs at once.
+        """
+        keys = list(dict.fromkeys(keys))
+        errors = self.compose_sweep(covering(keys))
+        if errors:
+            errors = self.compose_sweep(keys)
+        return errors
+
     def _groups(self) -> GroupComposer:
         if self._composer is None:
-            self._composer = GroupComposer(self.loader)
+            self._composer = GroupComposer(self.loader, self._merged)
         return self._composer
 
     def only(self, keys) -> "PrecomposedConfigLoader":
@@ -250,6 +272,24 @@ class PrecomposedConfigLoader(ConfigLoader):
 
     def compute_defaults_list(self, *args: Any, **options: Any):
         return self.loader.compute_defaults_list(*args, **options)
+
+
+def covering(keys: list[GroupKey]) -> list[GroupKey]:
+    """Some of ``keys`` that together name every primary config and group override line the
+    others name: the first key, then each time the key naming most of what is still unnamed
+    (the first such in order), until nothing is; in ``keys``' order. A grid of ``m`` options
+    of one group by ``n`` of another gives ``max(m, n)`` keys."""
+    if not keys:
+        return []
+
+    names = [{("config", config)} | {("line", line) for line in lines} for config, lines in keys]
+    unnamed = set().union(*names) - names[0]
+    chosen = {0}
+    while unnamed:
+        best = max(range(len(keys)), key=lambda index: len(names[index] & unnamed))
+        chosen.add(best)
+        unnamed -= names[best]
+    return [keys[index] for index in sorted(chosen)]
 
 
 def _job_overrides(master_config: DictConfig, sweep_overrides: list[str]) -> list[str]:

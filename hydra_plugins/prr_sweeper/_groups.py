@@ -165,14 +165,21 @@ class GroupComposer:
     ----------
     loader : ConfigLoaderImpl
         Hydra's loader.
+    merged : dict, optional
+        Another composer's :meth:`kept_merges` over the same configs, to continue from.
     """
 
-    def __init__(self, loader: ConfigLoaderImpl) -> None:
+    def __init__(self, loader: ConfigLoaderImpl, merged: dict | None = None) -> None:
         self.loader = loader
         self.repository = SweepRepository(loader.repository)
         self._plans: dict = {}  # GroupKey -> _Plan
         self._shared: set = set()  # defaults-list prefixes (entry tuples) to keep
-        self._states: dict = {}  # kept prefix -> the merged config after it, pickled
+        self._states: dict = dict(merged or {})  # kept prefix -> the merged config after it
+
+    def kept_merges(self) -> dict:
+        """The merged configs kept so far (prefix -> pickled config), for a composer in
+        another process (a joblib worker composing what the sweep left to it)."""
+        return {prefix: state for prefix, state in self._states.items() if isinstance(state, bytes)}
 
     def plan(self, keys) -> dict:
         """The defaults list of each of ``keys``; mark the prefixes to keep (those that at

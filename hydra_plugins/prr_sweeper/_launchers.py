@@ -7,10 +7,12 @@ lines, job ids, joblib's keys), each job composed by the sweep's precomposed loa
 """
 
 import dataclasses
+import importlib
 import logging
 import os
 import pickle
 import tempfile
+import threading
 from pathlib import Path
 
 import cloudpickle
@@ -102,9 +104,46 @@ def sent_back(returned: JobReturn) -> JobReturn:
     return dataclasses.replace(returned, cfg=None, hydra_cfg=None)
 
 
+def _import(module: str | None) -> None:
+    """In a joblib worker: import ``module`` (the task's) ahead of the launch's first job."""
+    if module:
+        importlib.import_module(module)
+
+
 class PrrJoblibLauncher(JoblibLauncher):
     """Hydra's joblib launcher (``hydra_joblib_launcher._core.launch``), with prr-run's job
-    runner, and what the jobs share handed to the workers once (:class:`_SweepPayload`)."""
+    runner, what the jobs share handed to the workers once (:class:`_SweepPayload`), and its
+    workers started while the sweep is checked (:meth:`start_workers`)."""
+
+    _starting: threading.Thread | None = None
+
+    def _settings(self) -> dict:
+        """``Parallel``'s arguments: Hydra's launcher config, the backend loky as in Hydra's
+        launcher (threads are not safe for Hydra)."""
+        joblib_cfg = dict(self.joblib)
+        joblib_cfg["backend"] = "loky"
+        process_joblib_cfg(joblib_cfg)
+        return joblib_cfg
+
+    def start_workers(self) -> None:
+        """Start the workers now, in a thread, each importing the task's module (about 1.5 s,
+        which the first job waited for): they start while this process checks the sweep.
+        ``launch`` then finds them running (loky's executor is reused for the same
+        arguments) and waits for this to end first."""
+        from joblib import Parallel, delayed, effective_n_jobs
+
+        joblib_cfg = self._settings()
+        workers = effective_n_jobs(joblib_cfg.get("n_jobs"))
+        module = getattr(self.task_function, "__module__", None)
+
+        def start() -> None:
+            try:
+                Parallel(**joblib_cfg)(delayed(_import)(module) for _ in range(workers))
+            except Exception as error:  # noqa: BLE001 - the launch starts its own workers
+                log.debug(f"starting the joblib workers early failed: {error!r}")
+
+        self._starting = threading.Thread(target=start, name="prr-joblib-start", daemon=True)
+        self._starting.start()
 
     def launch(self, job_overrides, initial_job_idx: int) -> list[JobReturn]:
         from joblib import Parallel, delayed
@@ -114,10 +153,10 @@ class PrrJoblibLauncher(JoblibLauncher):
         configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
         sweep_dir = Path(str(self.config.hydra.sweep.dir))
         sweep_dir.mkdir(parents=True, exist_ok=True)
-        # Joblib's backend is loky, as in Hydra's launcher (threads are not safe for Hydra).
-        joblib_cfg = self.joblib
-        joblib_cfg["backend"] = "loky"
-        process_joblib_cfg(joblib_cfg)
+        joblib_cfg = self._settings()
+        if self._starting is not None:
+            self._starting.join()
+            self._starting = None
         settings = ",".join(f"{key}={value}" for key, value in joblib_cfg.items())
         log.info(f"Joblib.Parallel({settings}) is launching {len(job_overrides)} jobs")
         log.info(f"Launching jobs, sweep output dir : {sweep_dir}")

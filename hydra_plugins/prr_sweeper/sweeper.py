@@ -4,11 +4,15 @@ syntax included (lists, ``range``, ``choice``, ``glob``, ``hydra.sweeper.params`
 
 - the whole sweep checked before its first job by ``prr-run``'s own override check
   (:func:`prr_experiments.overrides.check_overrides`: an unknown key refuses the sweep),
-  and by one composition per distinct combination of config-group choices instead of Hydra's
-  composition of every job (``Sweeper.validate_batch_is_legal``, serial, before any job runs);
+  and by the compositions of a few combinations of config-group choices that name every
+  option of the sweep (:meth:`~._composition.PrecomposedConfigLoader.check_sweep`; every
+  combination where one fails) instead of Hydra's composition of every job
+  (``Sweeper.validate_batch_is_legal``, serial, before any job runs);
 - its launcher handed those compositions: the launcher's config loader
   (:class:`~._composition.PrecomposedConfigLoader`) composes a job by applying its value
-  overrides to a copy of its group composition;
+  overrides to a copy of its group composition (made once per distinct combination, the others
+  where their first job runs);
+- the joblib launcher's workers started while the sweep is checked;
 - Hydra's basic and joblib launchers running each job through ``prr-run``'s job runner
   (:mod:`._launchers`, :mod:`._job`: the same files and callbacks for less work).
 
@@ -72,6 +76,9 @@ class PrrSweeper(BasicSweeper):
         problem = check_overrides(self._parse_config() + list(arguments))
         if problem:
             raise ConfigCompositionException(problem)
+        start_workers = getattr(self.launcher, "start_workers", None)
+        if start_workers is not None:
+            start_workers()  # while the sweep is checked (the joblib launcher's)
         try:
             return super().sweep(arguments)
         except WorkerLost as lost:
@@ -79,9 +86,10 @@ class PrrSweeper(BasicSweeper):
             return []
 
     def validate_batch_is_legal(self, batch) -> None:
-        """One composition per distinct combination of group choices in ``batch`` (Hydra
-        composes every job here); the jobs that cannot be composed are said on stderr and
-        become ``invalid_config`` when their launcher reaches them."""
+        """The group compositions that name every option of ``batch`` (Hydra composes every
+        job here; :meth:`~._composition.PrecomposedConfigLoader.check_sweep`); the jobs found
+        unable to be composed are said on stderr, and every job that cannot be composed
+        becomes ``invalid_config`` when its launcher reaches it."""
         assert self.config is not None
         failures: dict[str, int] = {}
         keys = []
@@ -91,7 +99,7 @@ class PrrSweeper(BasicSweeper):
             except COMPOSITION_ERRORS as error:
                 keys.append(None)
                 failures[explain(error)] = failures.get(explain(error), 0) + 1
-        errors = self.loader.compose_sweep(key for key in keys if key is not None)
+        errors = self.loader.check_sweep(key for key in keys if key is not None)
         for key in keys:
             if key in errors:
                 reason = explain(errors[key])

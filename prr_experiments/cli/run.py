@@ -17,7 +17,6 @@ import time
 from pathlib import Path
 
 import hydra
-import pandas as pd
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
@@ -90,6 +89,8 @@ def write_run_outputs(
     """
     result = outcome.result
     if outcome.replicate_metrics:
+        import pandas as pd  # here: a sweep's processes start 0.3 s sooner without it
+
         write_parquet(run_dir / "replicates.parquet", pd.DataFrame(outcome.replicate_metrics))
     if cfg.output.timeseries:
         if outcome.replicates and cfg.output.all_replicates:

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from prr_experiments.robot import ESTIMABLE_PARAMETER_NAMES
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: Signals with shape (n, 3) and the names of their columns in :meth:`to_dataframe`.
 VECTOR_SIGNALS = {
@@ -106,6 +109,8 @@ class SimulationResult:
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per control sample, one column per signal component (SI units)."""
+        import pandas as pd  # here: a sweep's processes start 0.3 s sooner without it
+
         frame = pd.DataFrame(self.columns())
         frame["status"] = self.status
         frame.attrs["oracle"] = self.oracle

@@ -17,7 +17,6 @@ from typing import Protocol
 
 import numba
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from prr_experiments.control.records import ControlStatus
 from prr_experiments.robot.kinematics import STATUS_OK
@@ -112,6 +111,9 @@ class ScipyPlant(ModelPlant):
             if code != STATUS_OK:
                 raise _LeftWorkspace
             return self._derivative.copy()
+
+        # Imported here: scipy.integrate is 0.3 s of every process's start, used only here.
+        from scipy.integrate import solve_ivp
 
         try:
             solution = solve_ivp(

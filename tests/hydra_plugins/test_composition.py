@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from omegaconf import OmegaConf, open_dict, read_write
 
 from hydra_plugins.prr_sweeper import _groups as groups
-from hydra_plugins.prr_sweeper._composition import PrecomposedConfigLoader
+from hydra_plugins.prr_sweeper._composition import PrecomposedConfigLoader, covering
 from tests.hydra_plugins.conftest import master_config
 from tests.hydra_plugins.equality import config_differences
 
@@ -269,3 +269,51 @@ def test_a_defaults_list_interpolation_is_resolved_as_hydra_resolves_it(hydra_lo
         assert_same_job(loader, precomposed, master, job)
     for job, option in zip(jobs, ("as", "pd"), strict=False):
         assert precomposed.load_sweep_config(master, job).hydra.job.env_set.MIRROR == option
+
+
+def test_the_covering_keys_name_every_option_of_a_grid_in_max_m_n_keys():
+    grid = [
+        ("config", (f"condition={c}", f"arm={a}", "experiment=robustness"))
+        for c in "abcde"
+        for a in "xyz"
+    ]
+    cover = covering(grid)
+    assert cover[0] == grid[0]  # the first job's, which starts first
+    assert len(cover) == 5  # max(5 conditions, 3 arms)
+    assert {line for key in cover for line in key[1]} == {line for key in grid for line in key[1]}
+    assert cover == sorted(cover, key=grid.index)
+    assert covering([("config", ())]) == [("config", ())]  # a value sweep: its one key
+    assert covering([("config", ()), ("other", ())]) == [("config", ()), ("other", ())]
+    assert covering([]) == []
+
+
+def test_a_sweep_composes_its_covering_keys_and_every_key_if_one_of_them_fails(hydra_loader):
+    master = master_config(hydra_loader, [])
+    jobs = [[f"controller={c}", f"payload={p}"] for c in ("as", "pd") for p in ("none", "one_kg")]
+    precomposed = PrecomposedConfigLoader(hydra_loader)
+    keys = [precomposed.group_key(master, job) for job in jobs]
+    assert precomposed.check_sweep(keys) == {}
+    assert list(precomposed._cache.compositions) == [keys[0], keys[3]]
+    failing = PrecomposedConfigLoader(hydra_loader)
+    jobs = [["controller=nonexistent"]] + [[f"controller={c}"] for c in ("as", "pd")]
+    keys = [failing.group_key(master, job) for job in jobs]
+    assert list(failing.check_sweep(keys)) == [keys[0]]
+    assert list(failing._cache.compositions) == keys[1:]  # every other key composed
+
+
+def test_a_worker_composes_the_keys_left_to_it_as_hydra_does(hydra_loader):
+    """Pickled after the sweep's check (a joblib worker's copy: the covering compositions and
+    the merges kept for their shared beginnings), it composes the other keys as Hydra does."""
+    master = master_config(hydra_loader, ["experiment=robustness"])
+    jobs = [
+        [f"condition={c}", f"arm={a}", "experiment=robustness", "sim.replicates=2"]
+        for c in ("paper_move", "circle_lag", "multisine_payload_half")
+        for a in ("as_paper", "pd_tuned")
+    ]
+    precomposed = PrecomposedConfigLoader(hydra_loader)
+    precomposed.check_sweep([precomposed.group_key(master, job) for job in jobs])
+    worker = pickle.loads(pickle.dumps(precomposed))
+    assert len(worker._cache.compositions) == 3 and worker._merged
+    for job in jobs:
+        assert_same_job(hydra_loader, worker, master, job)
+    assert len(worker._cache.compositions) == 6

@@ -154,6 +154,35 @@ def test_the_whole_sweep_is_checked_before_its_first_job(tmp_path):
     assert not list((tmp_path / "sweep").glob("*/metrics.json"))
 
 
+@pytest.mark.parametrize("launcher", [[], JOBLIB], ids=["basic", "joblib"])
+def test_a_combination_of_options_that_each_compose_fails_as_its_jobs_invalid_config(
+    tmp_path, launcher
+):
+    """Before its first job a sweep composes a few combinations that together name every
+    option (here payload=none with controller=as, payload=mirrored with controller=pd); the
+    one combination that cannot be composed (mirrored with as: no mirror/as) is found when its
+    job comes, by the process that runs it, and is that job's invalid_config."""
+    (tmp_path / "conf" / "mirror").mkdir(parents=True)
+    (tmp_path / "conf" / "mirror" / "pd.yaml").write_text("# @package hydra.job.env_set\nM: pd\n")
+    (tmp_path / "conf" / "payload").mkdir()
+    (tmp_path / "conf" / "payload" / "mirrored.yaml").write_text(
+        "defaults:\n  - /schema/payload/payload@_here_\n  - /mirror: ${controller}\n"
+        "  - _self_\nname: mirrored\nmass: 0.5\n"
+    )
+    process = run_cli(
+        ["--config-dir", str(tmp_path / "conf"), "--multirun", "payload=none,mirrored"]
+        + ["controller=as,pd", *SHORT, *launcher, f"hydra.sweep.dir={tmp_path}/sweep"],
+        cwd=tmp_path,
+    )
+    assert process.returncode == 0, process.stderr
+    assert "cannot be composed" not in process.stderr
+    metrics = [json.loads((tmp_path / "sweep" / j / "metrics.json").read_text()) for j in "0123"]
+    statuses = [m["status"] for m in metrics]
+    assert statuses == ["completed", "completed", "invalid_config", "completed"]
+    assert metrics[2]["reason"] == "mirror=as is not an option of the mirror group; allowed: pd"
+    assert "progress 4/4 runs done, 1 failed" in process.stdout
+
+
 def _slurm_launcher(hydra_loader, master):
     from hydra_plugins.prr_slurm_launcher.prr_slurm_launcher import PrrSlurmLauncher
 

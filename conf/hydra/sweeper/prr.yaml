@@ -1,6 +1,7 @@
 # prr-run's sweeper (hydra_plugins/prr_sweeper/sweeper.py), the default: Hydra's basic sweeper
-# (its keys: params, max_batch_size; every sweep syntax) that checks the whole sweep first and
-# composes once per distinct combination of config-group choices. See README, "Sweeps".
+# (its keys: params, max_batch_size; every sweep syntax) that checks the whole sweep first
+# (every option composed once) and composes each distinct combination of config-group choices
+# once. See README, "Sweeps".
 defaults:
   - basic
 
