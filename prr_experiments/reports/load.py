@@ -23,6 +23,7 @@ import pandas as pd
 import yaml
 
 from prr_experiments.reports.columns import BENEFIT_METRICS, HEADLINE, MAGNITUDES
+from prr_experiments.reports.config_rows import LOADER, FlatConfigReader
 from prr_experiments.reports.jobs import (
     CONFIG,
     JOB_FAILURE,
@@ -153,28 +154,33 @@ def _yaml_problem(error: yaml.YAMLError) -> str:
     return f"{problem} at line {mark.line + 1} column {mark.column + 1}"
 
 
+def _not_yaml(name: Path, text: str) -> BrokenJob:
+    """What is wrong with ``text``, which libyaml refused, in PyYAML's own words."""
+    try:
+        yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        return BrokenJob(f"{name} is not valid YAML: {_yaml_problem(error)}")
+    return BrokenJob(f"{name} is not valid YAML")
+
+
 def _read_yaml(run_dir: Path, name: Path):
     text = _read_text(run_dir, name)
     try:
-        # libyaml's parser (ten times PyYAML's on a job's config); PyYAML's own words an error.
-        return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        return yaml.load(text, Loader=LOADER)
     except yaml.YAMLError:
-        pass
+        raise _not_yaml(name, text) from None
+
+
+def _read_config(run_dir: Path, reader: FlatConfigReader) -> dict:
+    """The job's config as one flat row (:mod:`.config_rows`)."""
+    text = _read_text(run_dir, CONFIG)
     try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise BrokenJob(f"{name} is not valid YAML: {_yaml_problem(error)}") from error
-
-
-def _flatten(tree, prefix=""):
-    if isinstance(tree, dict):
-        out = {}
-        for key, value in tree.items():
-            out.update(_flatten(value, f"{prefix}{key}."))
-        return out
-    if isinstance(tree, list):
-        return {prefix[:-1]: json.dumps(tree)}
-    return {prefix[:-1]: tree}
+        row, document = reader.read(text)
+    except yaml.YAMLError:
+        raise _not_yaml(CONFIG, text) from None
+    if row is None:
+        raise BrokenJob(f"{CONFIG} is not a YAML mapping (it {_what_it_holds(document)})")
+    return row
 
 
 def _number(value):
@@ -225,22 +231,21 @@ def _not_started(run_dir: Path) -> bool:
         return False  # unreadable: broken, which read_job says how
 
 
-def read_job(run_dir: Path) -> dict:
-    """One row of :attr:`SweepRuns.runs` for ``run_dir``.
+def read_job(run_dir: Path, reader: FlatConfigReader | None = None) -> dict:
+    """One row of :attr:`SweepRuns.runs` for ``run_dir``; ``reader``: the sweep's, which reads
+    a config from the one it read before (:mod:`.config_rows`).
 
     Raises
     ------
     BrokenJob
         If a file of the job cannot be read or does not hold what a job writes.
     """
-    config = _read_yaml(run_dir, CONFIG)
-    if not isinstance(config, dict):
-        raise BrokenJob(f"{CONFIG} is not a YAML mapping (it {_what_it_holds(config)})")
+    config = _read_config(run_dir, reader if reader is not None else FlatConfigReader())
     overrides = _read_yaml(run_dir, OVERRIDES) if (run_dir / OVERRIDES).exists() else []
     if not isinstance(overrides, list) or not all(isinstance(o, str) for o in overrides):
         raise BrokenJob(f"{OVERRIDES} is not a YAML list of overrides (strings)")
     row = {"job": run_dir.name, "run_dir": str(run_dir), "overrides": " ".join(overrides)}
-    row.update({f"cfg.{key}": value for key, value in _flatten(config).items()})
+    row.update({f"cfg.{key}": value for key, value in config.items()})
     if (run_dir / METRICS).exists():
         row.update(_read_metrics(run_dir))
     else:
@@ -283,12 +288,13 @@ def collect(sweep_dir: Path) -> SweepRuns:
         If ``sweep_dir`` does not exist or holds no job directory.
     """
     rows, not_started, broken = [], [], []
+    reader = FlatConfigReader()
     for run_dir in job_dirs(sweep_dir):
         if _not_started(run_dir):
             not_started.append(run_dir)
             continue
         try:
-            rows.append(read_job(run_dir))
+            rows.append(read_job(run_dir, reader))
         except BrokenJob as error:
             broken.append(BrokenRun(run_dir, str(error)))
     runs = in_job_order(pd.DataFrame(rows)) if rows else pd.DataFrame(columns=BASE_COLUMNS)

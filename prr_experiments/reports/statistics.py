@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy.stats import bootstrap, norm, trim_mean
 
 from prr_experiments.reports.pairing import paired_ratio
 
@@ -75,6 +74,10 @@ def bootstrap_interval(
     """
     if len(samples[0]) < 2:
         return math.nan, math.nan
+    # scipy.stats is imported where used: 0.6-1.4 s of every report that needs no interval
+    # (a value sweep's, written while the sweep's process waits to exit).
+    from scipy.stats import bootstrap
+
     # A resample may divide by zero (a share of no benefit): NaN, as the statistic says.
     with np.errstate(divide="ignore", invalid="ignore"):
         result = bootstrap(
@@ -136,6 +139,8 @@ def wilson_interval(successes: float, n: int) -> tuple[float, float]:
     """
     if n < 1:
         raise ValueError(f"n = {n} is not allowed: at least 1 trial")
+    from scipy.stats import norm  # where used: see bootstrap_interval
+
     z = float(norm.ppf(0.5 + CONFIDENCE / 2))
     p = successes / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
@@ -270,6 +275,8 @@ def ratio_statistics(a: np.ndarray, b: np.ndarray) -> RatioStatistics:
     # seed, one draw of n indices per resample), so the same interval, without dividing again
     # in every resample.
     low, high = bootstrap_interval(np.median, (ratios,))
+    from scipy.stats import trim_mean  # where used: see bootstrap_interval
+
     return RatioStatistics(
         n,
         float(np.median(ratios)),

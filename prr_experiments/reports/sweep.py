@@ -35,9 +35,7 @@ from prr_experiments.reports.columns import (
     config_key,
     swept_variables,
 )
-from prr_experiments.reports.family import write_family_report
 from prr_experiments.reports.family_analysis import family_of, is_family
-from prr_experiments.reports.figures import plot_against
 from prr_experiments.reports.findings import (
     benefit_sentences,
     controller_sentences,
@@ -48,7 +46,6 @@ from prr_experiments.reports.findings import (
 from prr_experiments.reports.load import BROKEN, BrokenRun, SweepRuns, collect, read_tuned
 from prr_experiments.reports.pairing import pair_controllers
 from prr_experiments.reports.render import Section, render_markdown, write_pages
-from prr_experiments.reports.robustness import write_study_report
 from prr_experiments.reports.robustness_load import is_study, read_study, study_of
 
 #: The metrics of :func:`prr_experiments.control.decomposition.decomposition_metrics` (the
@@ -175,6 +172,8 @@ def build_sections(
     if not matched.empty:
         sections.append(_ablation_section(frame, pairs, matched, breakdown))
     if variables:
+        from prr_experiments.reports.figures import plot_against  # matplotlib: see below
+
         plots = Section("Against each swept variable")
         for variable in breakdown or condition_variables(variables):
             plots.blocks.append(plot_against(frame, pairs, variable, report_dir))
@@ -314,7 +313,11 @@ def write_sweep_report(
     name = name or f"sweep-{sweep_dir.name}"
     report_dir = Path(out_root) / name
     # Everything that can refuse the report is read first: a refused report writes nothing.
+    # The study's, the family's and the figures' modules (matplotlib, scipy.stats: 1-2 s) are
+    # imported only by the reports that use them.
     if is_study(sweep.runs):
+        from prr_experiments.reports.robustness import write_study_report
+
         # A study's runs carry condition and arm labels: the paired robustness report.
         train = read_study(train_dir) if train_dir is not None else None
         study = study_of(sweep_dir, sweep.runs)
@@ -322,6 +325,8 @@ def write_sweep_report(
             folder = write_study_report(study, report_dir, train)
         return WrittenReport(folder, sweep.broken)
     if is_family(sweep.runs):
+        from prr_experiments.reports.family import write_family_report
+
         family = family_of(sweep_dir, sweep.runs)
         with folder_lock(report_dir):
             folder = write_family_report(family, report_dir)

@@ -1,6 +1,7 @@
 """``prr-report`` never imports Optuna: it reads tuned results, it does not tune."""
 
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -14,8 +15,24 @@ import json, sys
 from prr_experiments.cli import report
 status = report.main(sys.argv[1:])
 optuna = sorted(name for name in sys.modules if name.split(".")[0] == "optuna")
-print(json.dumps({"status": status, "optuna": optuna}))
+heavy = sorted(name for name in ("matplotlib", "scipy.stats") if name in sys.modules)
+print(json.dumps({"status": status, "optuna": optuna, "heavy": heavy}))
 """
+
+
+def _report_in_child(sweep_dir, tmp_path) -> dict:
+    """``prr-report`` of ``sweep_dir`` into ``tmp_path/reports/r`` in a new process: its exit
+    status and the modules of interest it imported."""
+    process = subprocess.run(
+        [sys.executable, "-c", SCRIPT, str(sweep_dir), "--name", "r"]
+        + ["--out-root", str(tmp_path / "reports")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=300,
+    )
+    assert process.returncode == 0, process.stderr
+    return json.loads(process.stdout.splitlines()[-1])
 
 
 def test_a_report_with_tuned_gains_does_not_import_optuna(small_sweep, tmp_path):
@@ -28,17 +45,8 @@ def test_a_report_with_tuned_gains_does_not_import_optuna(small_sweep, tmp_path)
     tuned = json.loads(COMMITTED_TUNED.read_text())
     tuned["as"]["gains"]["Gamma"] = SEARCH_SPACES["as"]["Gamma"][0]
     (report / "tuned.json").write_text(json.dumps(tuned))
-    process = subprocess.run(
-        [sys.executable, "-c", SCRIPT, str(small_sweep), "--name", "r"]
-        + ["--out-root", str(tmp_path / "reports")],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        timeout=300,
-    )
-    assert process.returncode == 0, process.stderr
-    outcome = json.loads(process.stdout.splitlines()[-1])
-    assert outcome == {"status": 0, "optuna": []}
+    outcome = _report_in_child(small_sweep, tmp_path)
+    assert (outcome["status"], outcome["optuna"]) == (0, [])
     markdown = (report / "report.md").read_text()
     assert "## Each controller at its best (tuned gains)" in markdown
     assert "At the edge of the search range" in markdown
@@ -64,3 +72,15 @@ def test_reports_never_import_what_runs_experiments():
     assert "prr_experiments.reports.paper" in modules  # every module was imported
     forbidden = ("prr_experiments.experiment", "prr_experiments.sim", "prr_experiments.cli")
     assert [m for m in modules if m.startswith(forbidden)] == []
+
+
+def test_a_report_without_intervals_or_figures_imports_neither_matplotlib_nor_scipy_stats(
+    sweep_copy, tmp_path
+):
+    """A sweep whose report pairs no runs and plots nothing (here the PD job alone): 1-2 s
+    of imports the end of every such sweep no longer waits for."""
+    for job in ("0", "1"):
+        shutil.rmtree(sweep_copy / job)
+    outcome = _report_in_child(sweep_copy, tmp_path)
+    assert (outcome["status"], outcome["heavy"]) == (0, [])
+    assert "pd" in (tmp_path / "reports" / "r" / "report.md").read_text()
