@@ -92,7 +92,7 @@ class PrecomposedConfigLoader(ConfigLoader):
         self._merged: dict = {}  # a pickled loader's kept merges, for its composer
 
     def __getstate__(self) -> dict:
-        merged = {} if self._composer is None else self._composer.kept_merges()
+        merged = self.kept_merges() or self._merged
         return {"loader": self.loader, "compositions": self._cache.compositions, "merged": merged}
 
     def __setstate__(self, state: dict) -> None:
@@ -181,7 +181,18 @@ class PrecomposedConfigLoader(ConfigLoader):
                 errors[key] = error
         return errors
 
-    def check_sweep(self, keys) -> dict:
+    def kept_merges(self) -> dict:
+        """The merges its composer kept (prefix -> pickled config), for another loader."""
+        return {} if self._composer is None else self._composer.kept_merges()
+
+    def keep_merges(self, merged: dict) -> None:
+        """Continue from ``merged`` (another loader's :meth:`kept_merges`) too."""
+        if self._composer is None:
+            self._merged.update(merged)
+        else:
+            self._composer.keep_merges(merged)
+
+    def check_sweep(self, keys, compose_elsewhere=None) -> dict:
         """What a sweep composes before its first job: the group compositions of the fewest of
         ``keys`` (in a greedy count) that together name every group override and primary
         config of them (:func:`covering`, the first job's key first), or of every key where one
@@ -190,12 +201,30 @@ class PrecomposedConfigLoader(ConfigLoader):
         the array task, this process for the basic launcher); its error, which only a
         combination of options that each compose could have, is that job's ``invalid_config``.
 
+        ``compose_elsewhere(loader, keys)``, where given (the joblib launcher's
+        :meth:`~._launchers.PrrJoblibLauncher.compose_groups`), starts composing ``keys`` in
+        other processes and returns what waits for them (key -> its ``GroupComposition``, None
+        where it failed); it gets two thirds of the covering keys, this process composes the
+        rest meanwhile (the first job's key first), and a failure there has every key composed
+        here.
+
         Composing every combination up front took a 384-combination study 21 s before its
         first job, one core working (about 50 ms a composition); every option is still
         composed before the first job, and a typo in one still refuses its jobs at once.
         """
         keys = list(dict.fromkeys(keys))
-        errors = self.compose_sweep(covering(keys))
+        cover = [key for key in covering(keys) if key not in self._cache.compositions]
+        # A third here (the first job's key first), the rest elsewhere while this composes.
+        here = cover if compose_elsewhere is None or len(cover) < 3 else cover[: len(cover) // 3]
+        elsewhere = cover[len(here) :]
+        waiting = compose_elsewhere(self, elsewhere) if elsewhere else dict
+        errors = self.compose_sweep(here)
+        composed = waiting()
+        for key in elsewhere:
+            if composed.get(key) is None:
+                errors[key] = None  # failed there (or not composed): composed here below
+            else:
+                self._cache.compositions[key] = composed[key]
         if errors:
             errors = self.compose_sweep(keys)
         return errors

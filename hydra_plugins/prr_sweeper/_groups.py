@@ -181,6 +181,11 @@ class GroupComposer:
         another process (a joblib worker composing what the sweep left to it)."""
         return {prefix: state for prefix, state in self._states.items() if isinstance(state, bytes)}
 
+    def keep_merges(self, merged: dict) -> None:
+        """Continue from ``merged`` (another composer's :meth:`kept_merges`) too."""
+        for prefix, state in merged.items():
+            self._states.setdefault(prefix, state)
+
     def plan(self, keys) -> dict:
         """The defaults list of each of ``keys``; mark the prefixes to keep (those that at
         least two of the lists begin with and part after). Returns each failing key's error

@@ -13,6 +13,7 @@ import os
 import pickle
 import tempfile
 import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import cloudpickle
@@ -26,7 +27,7 @@ from hydra_plugins.hydra_joblib_launcher.joblib_launcher import JoblibLauncher
 from joblib.externals.loky.process_executor import TerminatedWorkerError
 from omegaconf import DictConfig
 
-from hydra_plugins.prr_sweeper._job import execute_sweep_job
+from hydra_plugins.prr_sweeper._job import execute_sweep_job, set_singletons
 
 log = logging.getLogger(__name__)
 
@@ -80,15 +81,36 @@ class _SweepPayload:
 
 #: This worker's unpickled payload of the launch it runs jobs of: path -> its objects.
 _RECEIVED: dict = {}
+#: The merges this worker kept while composing part of the sweep's check (prefix -> config),
+#: for the launch's loader to continue from (:meth:`PrrJoblibLauncher.compose_groups`).
+_KEPT_MERGES: dict = {}
 
 
-def _execute_joblib_job(index: int, overrides: list, payload: _SweepPayload) -> JobReturn:
-    """One job in a joblib worker; what it sends back is :func:`sent_back`."""
+def _received(payload: _SweepPayload) -> tuple:
     if payload.path not in _RECEIVED:
         _RECEIVED.clear()  # one launch at a time per worker: keep only the newest
         with open(payload.path, "rb") as file:
             _RECEIVED[payload.path] = pickle.load(file)
-    hydra_context, master_config, task_function, state = _RECEIVED[payload.path]
+    return _RECEIVED[payload.path]
+
+
+def _compose_in_worker(keys: list, payload: _SweepPayload) -> list:
+    """In a joblib worker: the group compositions of ``keys``, None for each that fails (the
+    sweep then composes every key itself, for Hydra's errors in its own process)."""
+    loader, state = _received(payload)
+    set_singletons(state)
+    failed = loader.compose_sweep(keys)
+    _KEPT_MERGES.update(loader.kept_merges())
+    return [None if key in failed else loader.compose_groups(key) for key in keys]
+
+
+def _execute_joblib_job(index: int, overrides: list, payload: _SweepPayload) -> JobReturn:
+    """One job in a joblib worker; what it sends back is :func:`sent_back`."""
+    hydra_context, master_config, task_function, state = _received(payload)
+    keep = getattr(hydra_context.config_loader, "keep_merges", None)
+    if keep is not None and _KEPT_MERGES:
+        keep(_KEPT_MERGES)
+        _KEPT_MERGES.clear()
     returned = execute_sweep_job(
         index, overrides, hydra_context, master_config, task_function, joblib_id, state
     )
@@ -144,6 +166,43 @@ class PrrJoblibLauncher(JoblibLauncher):
 
         self._starting = threading.Thread(target=start, name="prr-joblib-start", daemon=True)
         self._starting.start()
+
+    def compose_groups(self, loader, keys: list) -> Callable[[], dict]:
+        """Start composing the group combinations ``keys`` on the workers (each a share, in a
+        thread, the workers started by :meth:`start_workers`); returns what waits for them:
+        key -> its ``GroupComposition``, or None where it failed. ``loader``: the sweep's
+        :class:`~._composition.PrecomposedConfigLoader`."""
+        from joblib import Parallel, delayed, effective_n_jobs
+
+        joblib_cfg = self._settings()
+        workers = max(1, min(effective_n_jobs(joblib_cfg.get("n_jobs")), len(keys)))
+        shares = [keys[start::workers] for start in range(workers)]
+        starting, self._starting = self._starting, None
+        composed: dict = {}
+
+        def compose() -> None:
+            if starting is not None:
+                starting.join()
+            with tempfile.TemporaryDirectory(prefix="prr-run-") as folder:
+                payload = _SweepPayload(folder, (loader.only([]), Singleton.get_state()))
+                try:
+                    results = Parallel(**joblib_cfg)(
+                        delayed(_compose_in_worker)(share, payload) for share in shares
+                    )
+                except Exception as error:  # noqa: BLE001 - the sweep composes them itself
+                    log.debug(f"composing on the joblib workers failed: {error!r}")
+                    return
+            for share, compositions in zip(shares, results, strict=True):
+                composed.update(zip(share, compositions, strict=True))
+
+        thread = threading.Thread(target=compose, name="prr-joblib-compose", daemon=True)
+        thread.start()
+
+        def wait() -> dict:
+            thread.join()
+            return {key: composed.get(key) for key in keys}
+
+        return wait
 
     def launch(self, job_overrides, initial_job_idx: int) -> list[JobReturn]:
         from joblib import Parallel, delayed

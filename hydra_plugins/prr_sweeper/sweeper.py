@@ -99,7 +99,10 @@ class PrrSweeper(BasicSweeper):
             except COMPOSITION_ERRORS as error:
                 keys.append(None)
                 failures[explain(error)] = failures.get(explain(error), 0) + 1
-        errors = self.loader.check_sweep(key for key in keys if key is not None)
+        errors = self.loader.check_sweep(
+            (key for key in keys if key is not None),
+            getattr(self.launcher, "compose_groups", None),  # the joblib launcher's workers
+        )
         for key in keys:
             if key in errors:
                 reason = explain(errors[key])

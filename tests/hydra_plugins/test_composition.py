@@ -317,3 +317,32 @@ def test_a_worker_composes_the_keys_left_to_it_as_hydra_does(hydra_loader):
     for job in jobs:
         assert_same_job(hydra_loader, worker, master, job)
     assert len(worker._cache.compositions) == 6
+
+
+def test_the_covering_keys_composed_elsewhere_are_taken_and_a_failure_there_composes_all(
+    hydra_loader,
+):
+    master = master_config(hydra_loader, [])
+    jobs = [[f"controller={c}"] for c in ("as", "pd", "adaptive", "cross_coupled")]
+    elsewhere = PrecomposedConfigLoader(hydra_loader)  # another process's, in the launcher
+    asked = []
+
+    def compose_elsewhere(loader, keys):
+        asked.extend(keys)
+        return lambda: {key: elsewhere.compose_groups(key) for key in keys}
+
+    precomposed = PrecomposedConfigLoader(hydra_loader)
+    keys = [precomposed.group_key(master, job) for job in jobs]
+    assert precomposed.check_sweep(keys, compose_elsewhere) == {}
+    assert asked == keys[1:]  # a third here (the first job's key), the rest elsewhere
+    assert list(elsewhere._cache.compositions) == keys[1:]
+    for job in jobs:
+        assert_same_job(hydra_loader, precomposed, master, job)
+
+    failing = PrecomposedConfigLoader(hydra_loader)
+    jobs.append(["controller=nonexistent"])
+    keys = [failing.group_key(master, job) for job in jobs]
+    errors = failing.check_sweep(keys, lambda loader, keys: lambda: dict.fromkeys(keys))
+    assert list(errors) == [keys[-1]]  # Hydra's error, from composing every key here
+    assert "nonexistent" in str(errors[keys[-1]])
+    assert list(failing._cache.compositions) == keys[:-1]

@@ -183,6 +183,34 @@ def test_a_combination_of_options_that_each_compose_fails_as_its_jobs_invalid_co
     assert "progress 4/4 runs done, 1 failed" in process.stdout
 
 
+def test_the_sweeps_check_on_the_joblib_workers_gives_hydras_jobs_files_and_numbers(tmp_path):
+    """Two of the three group combinations this sweep checks are composed on the joblib
+    workers, and the job of each is the basic sweeper's, file for file and number for number;
+    one that cannot be composed there is found before the first job, with Hydra's error."""
+    grid = ["controller=as,pd,adaptive", "payload=none,one_kg", *SHORT, *JOBLIB]
+    sweeps = {}
+    for sweeper in ("basic", "prr"):
+        sweep_dir = tmp_path / sweeper
+        process = run_cli(
+            ["--multirun", *grid, f"hydra/sweeper={sweeper}", f"hydra.sweep.dir={sweep_dir}"],
+            cwd=tmp_path,
+        )
+        assert process.returncode == 0, process.stderr
+        sweeps[sweeper] = _jobs(sweep_dir)
+    assert len(sweeps["prr"]) == 6 and sweeps["prr"] == sweeps["basic"]
+    process = run_cli(
+        ["--multirun", "controller=as,pd,nonexistent", *SHORT, *JOBLIB]
+        + [f"hydra.sweep.dir={tmp_path}/failing"],
+        cwd=tmp_path,
+    )
+    assert process.returncode == 0, process.stderr
+    assert "prr-run: 1 job of 3 cannot be composed (invalid_config): controller=nonexistent" in (
+        process.stderr
+    )
+    metrics = [json.loads((tmp_path / "failing" / j / "metrics.json").read_text()) for j in "012"]
+    assert [m["status"] for m in metrics] == ["completed", "completed", "invalid_config"]
+
+
 def _slurm_launcher(hydra_loader, master):
     from hydra_plugins.prr_slurm_launcher.prr_slurm_launcher import PrrSlurmLauncher
 
