@@ -24,8 +24,9 @@ shipped experiment, and random grids, against Hydra's own ``load_sweep_config``.
 # No `from __future__ import annotations`: Hydra's plugin scan imports this module before it
 # is in sys.modules, where dataclasses cannot resolve string annotations.
 import os
+import re
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from hydra import __version__ as hydra_version
@@ -34,7 +35,7 @@ from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_d
 from hydra._internal.defaults_list import Overrides
 from hydra.core.config_loader import ConfigLoader
 from hydra.core.override_parser.overrides_parser import OverridesParser
-from hydra.core.override_parser.types import Override
+from hydra.core.override_parser.types import Override, OverrideType, ValueType
 from hydra.core.utils import JobRuntime
 from hydra.errors import ConfigCompositionException
 from hydra.types import RunMode
@@ -54,6 +55,7 @@ class _Cache:
     compositions: dict = field(default_factory=dict)  # GroupKey -> GroupComposition
     errors: dict = field(default_factory=dict)  # GroupKey -> the composition's exception
     parsed: dict = field(default_factory=dict)  # override as typed -> Hydra's Override
+    numbers: dict = field(default_factory=dict)  # a number override's form -> a parse of one
     groups: dict = field(default_factory=dict)  # key or group -> whether it is a config group
 
 
@@ -109,13 +111,24 @@ class PrecomposedConfigLoader(ConfigLoader):
 
     def _parse(self, overrides: list[str]) -> list[Override]:
         """Hydra's parse of each override, once per distinct string (a pure function of it;
-        the Override objects are only read)."""
+        the Override objects are only read); a plain number set on a key whose plain numbers
+        of that form Hydra has parsed already, from that parse (:func:`_number_form`)."""
         if self._parser is None:
             self._parser = OverridesParser.create()
-        missing = [line for line in overrides if line not in self._cache.parsed]
-        if missing:
-            parsed = self._parser.parse_overrides(overrides=missing)
-            self._cache.parsed.update(zip(missing, parsed, strict=True))
+        for line in overrides:
+            if line in self._cache.parsed:
+                continue
+            form = _number_form(line)
+            template = self._cache.numbers.get(form[0]) if form is not None else None
+            if template is not None:
+                self._cache.parsed[line] = replace(template, _value=form[1], input_line=line)
+                continue
+            # One line at a time, in order: the first that does not parse raises, as Hydra's
+            # parse of the whole list does.
+            (override,) = self._parser.parse_overrides(overrides=[line])
+            self._cache.parsed[line] = override
+            if form is not None and _is_number_setting(override, form):
+                self._cache.numbers[form[0]] = override
         return [self._cache.parsed[line] for line in overrides]
 
     def group_key(self, master_config: DictConfig, sweep_overrides: list[str]) -> GroupKey | None:
@@ -319,6 +332,39 @@ def covering(keys: list[GroupKey]) -> list[GroupKey]:
         chosen.add(best)
         unnamed -= names[best]
     return [keys[index] for index in sorted(chosen)]
+
+
+#: ``key=number``: a dotted key of plain names and a number Hydra's grammar reads as one INT or
+#: FLOAT token (a sign, an integer part without leading zeros, a fraction; no exponent or ``_``).
+_NUMBER_SETTING = re.compile(
+    r"(?P<key>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)="
+    r"(?P<value>(?P<sign>-?)(?:0|[1-9][0-9]*)(?P<fraction>\.[0-9]+)?)"
+)
+
+
+def _number_form(line: str) -> tuple[tuple, int | float] | None:
+    """``((key, sign, whether a fraction), value)`` of a ``key=number`` override line (the
+    number as Hydra's visitor makes it: ``int`` or ``float`` of its text), else None. Hydra
+    parses two lines of one form alike: the same tokens, the number's text aside."""
+    match = _NUMBER_SETTING.fullmatch(line)
+    if match is None:
+        return None
+    fraction = match["fraction"] is not None
+    value = float(match["value"]) if fraction else int(match["value"])
+    return (match["key"], match["sign"], fraction), value
+
+
+def _is_number_setting(override: Override, form: tuple) -> bool:
+    """Whether Hydra's ``override`` of a line of ``form`` sets its key to its number."""
+    (key, _, _), value = form
+    return (
+        override.type == OverrideType.CHANGE
+        and override.value_type == ValueType.ELEMENT
+        and override.package is None
+        and override.key_or_group == key
+        and type(override._value) is type(value)
+        and override._value == value
+    )
 
 
 def _job_overrides(master_config: DictConfig, sweep_overrides: list[str]) -> list[str]:

@@ -346,3 +346,50 @@ def test_the_covering_keys_composed_elsewhere_are_taken_and_a_failure_there_comp
     assert list(errors) == [keys[-1]]  # Hydra's error, from composing every key here
     assert "nonexistent" in str(errors[keys[-1]])
     assert list(failing._cache.compositions) == keys[:-1]
+
+
+NAMES = st.sampled_from(["controller", "K_r", "sim", "x1", "true", "null", "inf", "nan", "hydra"])
+NUMBERS = st.one_of(
+    st.integers(-(10**30), 10**30).map(str),
+    st.integers(0, 20)
+    .flatmap(lambda places: st.decimals(allow_nan=False, allow_infinity=False, places=places))
+    .map(lambda number: format(number, "f")),
+    st.sampled_from(["0", "-0", "0.0", "-0.0", "00.5", "1_000", "1e3", "1.", ".5", "+1", "0x1"]),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    key=st.lists(NAMES, min_size=1, max_size=3).map(".".join),
+    numbers=st.lists(NUMBERS, min_size=2, max_size=4),
+)
+def test_a_number_override_parsed_from_one_of_its_form_is_hydras_parse(key, numbers):
+    """After one ``key=number`` line of a form parsed by Hydra, the others of that form are
+    made from it: each equals Hydra's own parse (type, value type and value, key, line)."""
+    precomposed = PrecomposedConfigLoader(None)
+    lines = [f"{key}={number}" for number in numbers]
+    hydra_parser = OverridesParser.create()
+    for line in lines:
+        try:
+            expected = hydra_parser.parse_overrides([line])[0]
+        except Exception:  # noqa: BLE001 - then ours must raise too
+            with pytest.raises(Exception):  # noqa: B017, PT011 - Hydra's own
+                precomposed._parse([line])
+            continue
+        (ours,) = precomposed._parse([line])
+        assert ours == expected and type(ours._value) is type(expected._value), line
+
+
+def test_a_value_sweep_parses_each_form_once(monkeypatch):
+    parsed = []
+    real = OverridesParser.parse_overrides
+    monkeypatch.setattr(
+        OverridesParser,
+        "parse_overrides",
+        lambda self, overrides: parsed.extend(overrides) or real(self, overrides),
+    )
+    precomposed = PrecomposedConfigLoader(None)
+    lines = [f"controller.K_r={10 + 0.05 * k:.2f}" for k in range(50)] + ["payload.mass=2"]
+    values = [override.value() for override in precomposed._parse(lines)]
+    assert values == [float(f"{10 + 0.05 * k:.2f}") for k in range(50)] + [2]
+    assert parsed == ["controller.K_r=10.00", "payload.mass=2"]
