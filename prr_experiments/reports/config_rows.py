@@ -36,7 +36,7 @@ def flatten(tree, prefix: str = "") -> dict:
 
 
 def parse(text: str) -> tuple[Node | None, object]:
-    """The YAML node tree of ``text`` and the document built from it (``yaml.safe_load``'s
+    """The YAML node tree of ``text`` and the document built from it (``yaml.load(text, Loader=LOADER)``'s
     result), in one pass.
 
     Raises
@@ -129,7 +129,7 @@ def _indentation(line: str) -> str:
 
 class FlatConfigReader:
     """Flat rows of configs read one after another (module docstring); each row equals
-    ``flatten(yaml.safe_load(text))`` for a mapping."""
+    ``flatten(yaml.load(text, Loader=LOADER))`` for a mapping."""
 
     def __init__(self) -> None:
         self._lines: list[str] | None = None

@@ -1,5 +1,6 @@
-"""A job's config read from the one read before it is ``flatten(yaml.safe_load(text))``
-exactly: for a real job's config with any of its lines changed (values of every YAML kind,
+"""A job's config read from the one read before it is what the whole parse gives,
+``flatten(yaml.load(text, Loader=LOADER))`` (libyaml's safe loader, which the report read every
+config with before), exactly: for a real job's config with any of its lines changed (values of every YAML kind,
 multi-line and quoted strings, keys, indentation, lines of arbitrary text), read one after
 another; and a value sweep's configs are read with one whole parse."""
 
@@ -41,9 +42,11 @@ def _same(row: dict, expected: dict) -> bool:
 
 
 def _expected(text: str):
-    """What reading ``text`` must give: ("row", flat row), ("other", document) or ("error",)."""
+    """What reading ``text`` must give: ("row", flat row), ("other", document) or ("error",).
+    The report's loader, libyaml's, is the reference: it takes some text PyYAML's own parser
+    refuses (a line ``|#``: a block scalar to libyaml)."""
     try:
-        document = yaml.safe_load(text)
+        document = yaml.load(text, Loader=config_rows.LOADER)
     except yaml.YAMLError:
         return ("error",)
     if isinstance(document, dict):
