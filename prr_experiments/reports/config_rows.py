@@ -36,8 +36,8 @@ def flatten(tree, prefix: str = "") -> dict:
 
 
 def parse(text: str) -> tuple[Node | None, object]:
-    """The YAML node tree of ``text`` and the document built from it (``yaml.load(text, Loader=LOADER)``'s
-    result), in one pass.
+    """The YAML node tree of ``text`` and the document built from it (what ``yaml.load(text,
+    Loader=LOADER)`` returns), in one pass.
 
     Raises
     ------
