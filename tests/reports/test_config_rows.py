@@ -1,8 +1,8 @@
 """A job's config read from the one read before it is what the whole parse gives,
 ``flatten(yaml.load(text, Loader=LOADER))`` (libyaml's safe loader, which the report read every
-config with before), exactly: for a real job's config with any of its lines changed (values of every YAML kind,
-multi-line and quoted strings, keys, indentation, lines of arbitrary text), read one after
-another; and a value sweep's configs are read with one whole parse."""
+config with before), exactly: for a real job's config with any of its lines changed (values of
+every YAML kind, multi-line and quoted strings, keys, indentation, lines of arbitrary text),
+read one after another; and a value sweep's configs are read with one whole parse."""
 
 from __future__ import annotations
 
