@@ -19,7 +19,8 @@ defaults:
   - condition: null  # a robustness-study condition (conf/condition)
   - arm: null        # a study's controller arm (conf/arm)
   # prr-run's sweeper: the whole sweep checked first (every option composed once), one
-  # composition per distinct combination of config-group choices (conf/hydra/sweeper/prr.yaml; README, "Sweeps").
+  # composition per distinct combination of config-group choices
+  # (conf/hydra/sweeper/prr.yaml; README, "Sweeps").
   - override hydra/sweeper: prr
 
 experiment_name: paper
